@@ -1,0 +1,62 @@
+# infobot — information-bottleneck RL simulator. One library per code folder, the `infobot`
+# executable, the tests. Every dependency is a Debian package (scripts/setup installs them); nothing
+# is downloaded at configure or build time.
+cmake_minimum_required(VERSION 3.25)
+project(infobot LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(INFOBOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(INFOBOT_TESTS "Build the tests" ON)
+
+# ccache when present. Precompiled headers need its pch sloppiness to hit the cache.
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER
+      ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+      ${CCACHE_PROGRAM})
+endif()
+
+macro(infobot_need_package pkg debian)
+  find_package(${pkg} ${ARGN} QUIET)
+  if(NOT ${pkg}_FOUND)
+    message(FATAL_ERROR "infobot: CMake package '${pkg}' not found; install the Debian package '${debian}' "
+                        "(scripts/setup installs everything missing)")
+  endif()
+endmacro()
+
+infobot_need_package(nlohmann_json nlohmann-json3-dev)
+infobot_need_package(CLI11 libcli11-dev)
+infobot_need_package(box2d libbox2d-dev)
+infobot_need_package(Eigen3 libeigen3-dev)
+infobot_need_package(Torch libtorch-dev)
+if(INFOBOT_TESTS)
+  infobot_need_package(Catch2 catch2)
+endif()
+
+# Project-wide warning and sanitizer flags, applied to our targets only (dependencies' headers are
+# SYSTEM includes, so -Werror never fires on them).
+add_library(infobot_flags INTERFACE)
+target_compile_options(infobot_flags INTERFACE -Wall -Wextra -Werror)
+target_include_directories(infobot_flags INTERFACE ${PROJECT_SOURCE_DIR})
+if(INFOBOT_SANITIZE)
+  target_compile_options(infobot_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                 -fno-sanitize-recover=undefined)
+  target_link_options(infobot_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(scenarios)   # the scenario API (no LibTorch)
+add_subdirectory(gridworld)   # grid scenarios (no LibTorch)
+add_subdirectory(agents)      # LibTorch: bottleneck, policies, trainers
+add_subdirectory(scenarios/runner)  # experiment loader, runner, `infobot` CLI
+
+if(INFOBOT_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

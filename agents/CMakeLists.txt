@@ -1,0 +1,9 @@
+# LibTorch: the bottleneck layer, policy bodies, trainers. The precompiled header agents/pch.h is
+# built once here and reused by every other LibTorch target (REUSE_FROM).
+add_library(infobot_agents STATIC
+  bottleneck.cpp
+)
+target_link_libraries(infobot_agents PUBLIC infobot_scenarios ${TORCH_LIBRARIES})
+target_include_directories(infobot_agents SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
+target_compile_options(infobot_agents PUBLIC ${TORCH_CXX_FLAGS})
+target_precompile_headers(infobot_agents PRIVATE pch.h)

@@ -1,0 +1,20 @@
+# The experiment loader, the runner and the `infobot` command line.
+
+# Scenario libraries register their scenarios from static initialisers; link them whole so the
+# linker keeps those objects even though nothing references them by name.
+set(INFOBOT_SCENARIO_LIBS infobot_gridworld CACHE INTERNAL "")
+function(infobot_link_scenarios target)
+  foreach(lib ${INFOBOT_SCENARIO_LIBS})
+    target_link_libraries(${target} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${lib}>")
+  endforeach()
+endfunction()
+
+add_library(infobot_runner STATIC
+  experiment.cpp
+  random_run.cpp
+)
+target_link_libraries(infobot_runner PUBLIC infobot_scenarios)
+
+add_executable(infobot main.cpp)
+target_link_libraries(infobot PRIVATE infobot_runner CLI11::CLI11)
+infobot_link_scenarios(infobot)

@@ -1,0 +1,126 @@
+// scenarios/scenario.h — the scenario API: an immutable Scenario (spec) and its Env instances
+// (mutable state), plus the registry that maps names to factories and parameter tables.
+//
+//   Scenario  built once from validated Params; never changes. Declares per-agent spaces, the goal
+//             (side-information) channel, the episode limit and the episode metrics it reports.
+//   Env       one environment instance: its own state and its own Rng, seeded from
+//             (run seed, instance index) by the VectorEnv. It reads actions from and writes
+//             observations, goals, rewards and metrics into an EnvIO (views into preallocated batch
+//             buffers). Env::Step must not allocate.
+//
+// Episode ends follow Gymnasium: `terminated` is the environment's own end (goal reached, lava,
+// death); `truncated` is the time limit, applied by the VectorEnv at max_episode_steps. Envs never
+// truncate themselves. See vector_env.h for the auto-reset rule.
+//
+// Adding a scenario: a .h/.cpp pair with a class deriving from Scenario and one registration line
+//   INFOBOT_REGISTER_SCENARIO(kMyEntry, "folder/name", "one-line doc", MyParamTable(), &MyScenario::Make);
+// and the .cpp in its folder's CMake list.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "scenarios/params.h"
+#include "scenarios/rng.h"
+#include "scenarios/space.h"
+
+namespace infobot::scenarios {
+
+// Views into one instance's rows of the batch buffers. Per-agent data is laid out agent after agent
+// at the offsets given by ScenarioInfo (obs_offset, ...).
+struct EnvIO {
+  const int32_t* discrete_actions = nullptr;   // [sum of agents' discrete components]
+  const float* continuous_actions = nullptr;   // [sum of agents' box sizes]
+  // delivery[listener * num_agents + speaker] != 0 when the speaker's utterance reaches the
+  // listener this step; nullptr means "deliver everything". Scenarios without messages ignore it.
+  const uint8_t* delivery = nullptr;
+  float* obs = nullptr;      // [sum of observation sizes]
+  float* goal = nullptr;     // [sum of goal sizes]
+  float* reward = nullptr;   // [num_agents]
+  float* metrics = nullptr;  // [metric_names.size()]: the current episode's values so far
+};
+
+struct ScenarioInfo {
+  std::string name;
+  std::vector<AgentSpec> agents;
+  int max_episode_steps = 0;              // truncation limit (the VectorEnv applies it)
+  std::vector<std::string> metric_names;  // per-episode metrics, e.g. "success"
+  std::string goal_doc;                   // what the goal channel holds, one line
+
+  int num_agents() const { return static_cast<int>(agents.size()); }
+  // Offsets of agent a's slice within an instance row, and the row sizes.
+  int obs_offset(int a) const;
+  int goal_offset(int a) const;
+  int discrete_offset(int a) const;
+  int continuous_offset(int a) const;
+  int obs_size() const { return obs_offset(num_agents()); }
+  int goal_size() const { return goal_offset(num_agents()); }
+  int discrete_size() const { return discrete_offset(num_agents()); }
+  int continuous_size() const { return continuous_offset(num_agents()); }
+};
+
+class Env {
+ public:
+  virtual ~Env() = default;
+  // Starts a new episode: writes obs and goal; zeroes metrics.
+  virtual void Reset(const EnvIO& io) = 0;
+  // Applies the actions (already checked against the spaces); writes obs, goal, reward and metrics.
+  // Returns true when the episode terminated. Must not allocate.
+  virtual bool Step(const EnvIO& io) = 0;
+
+ protected:
+  explicit Env(uint64_t seed) : rng_(seed) {}
+  Rng rng_;
+};
+
+class Scenario {
+ public:
+  virtual ~Scenario() = default;
+  const ScenarioInfo& info() const { return info_; }
+  const Params& params() const { return params_; }
+  // A new instance whose generator is seeded with `seed` (the VectorEnv passes SeedFor(run, index)).
+  virtual std::unique_ptr<Env> MakeEnv(uint64_t seed) const = 0;
+
+ protected:
+  Scenario(ScenarioInfo info, Params params) : info_(std::move(info)), params_(std::move(params)) {}
+
+ private:
+  ScenarioInfo info_;
+  Params params_;
+};
+
+using ScenarioPtr = std::shared_ptr<const Scenario>;
+
+// `path` is the JSON pointer of the params object, for cross-parameter errors.
+using ScenarioFactory = std::function<ScenarioPtr(const Params& params, const std::string& path)>;
+
+struct ScenarioEntry {
+  std::string name;
+  std::string doc;
+  ParamTable params;
+  ScenarioFactory make;
+};
+
+class Registry {
+ public:
+  static Registry& Get();
+  bool Add(ScenarioEntry entry);  // returns true (for static registration); a duplicate name aborts
+  const ScenarioEntry* Find(const std::string& name) const;
+  std::vector<std::string> Names() const;  // sorted
+
+ private:
+  std::vector<ScenarioEntry> entries_;
+};
+
+// Builds a scenario from a JSON object {"name": ..., "params": {...}} found at `path`.
+ScenarioPtr MakeScenario(const Json& spec, const std::string& path);
+// Builds a scenario by name with parameter overrides (a JSON object or null).
+ScenarioPtr MakeScenario(const std::string& name, const Json& params = Json(), const std::string& path = "/scenario");
+
+}  // namespace infobot::scenarios
+
+#define INFOBOT_REGISTER_SCENARIO(var, name, doc, table, factory) \
+  static const bool var = ::infobot::scenarios::Registry::Get().Add({name, doc, table, factory})

@@ -1,0 +1,56 @@
+// scenarios/space.h — declared spaces: discrete, multi-discrete and box (Gymnasium's vocabulary).
+//
+// Observations and goals are boxes of float32. An agent's action is a multi-discrete part
+// (int32 per component; a plain discrete action is one component) and a box part (float32), either
+// of which may be empty: the particle world's "move (5) + speak (V) + gaze angle" is
+// MultiDiscrete{5, V+1} + Box{1}.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace infobot::scenarios {
+
+class Space {
+ public:
+  enum class Kind { kDiscrete, kMultiDiscrete, kBox };
+
+  static Space Discrete(int32_t n);
+  static Space MultiDiscrete(std::vector<int32_t> nvec);
+  static Space Box(std::vector<int> shape, float low = -std::numeric_limits<float>::infinity(),
+                   float high = std::numeric_limits<float>::infinity());
+  static Space Empty() { return Box({0}); }
+
+  Kind kind() const { return kind_; }
+  const std::vector<int32_t>& nvec() const { return nvec_; }
+  const std::vector<int>& shape() const { return shape_; }
+  float low() const { return low_; }
+  float high() const { return high_; }
+  // Components: 1 for discrete, nvec.size() for multi-discrete, prod(shape) for a box.
+  int size() const { return size_; }
+  bool is_discrete() const { return kind_ != Kind::kBox; }
+
+  bool Contains(const int32_t* x) const;  // discrete kinds
+  bool Contains(const float* x) const;    // box: finite and within [low, high]
+  std::string ToString() const;           // "Discrete(4)", "Box([7, 7, 3], 0, 10)"
+
+ private:
+  Kind kind_ = Kind::kBox;
+  std::vector<int32_t> nvec_;
+  std::vector<int> shape_;
+  float low_ = 0, high_ = 0;
+  int size_ = 0;
+};
+
+// What one agent sees, receives as side information, and does.
+struct AgentSpec {
+  std::string name;                          // "agent", "speaker", "listener", "agent_0"...
+  Space observation = Space::Empty();        // box
+  Space goal = Space::Empty();               // box; the bottleneck's side information (may be empty)
+  Space discrete_actions = Space::MultiDiscrete({});
+  Space continuous_actions = Space::Empty(); // box
+};
+
+}  // namespace infobot::scenarios

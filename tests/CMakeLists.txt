@@ -1,0 +1,33 @@
+# Catch2 v2 tests, one folder per code folder. Each test case is its own CTest test.
+include(${Catch2_DIR}/Catch.cmake)
+
+add_library(infobot_catch_main OBJECT main.cpp)
+target_link_libraries(infobot_catch_main PUBLIC Catch2::Catch2)
+
+# Environment and API tests: no LibTorch, quick to build.
+add_executable(infobot_core_tests
+  alloc_counter.cpp
+  scenarios/error_test.cpp
+  scenarios/params_test.cpp
+  scenarios/vector_env_test.cpp
+  scenarios/conformance_test.cpp
+  scenarios/experiment_test.cpp
+  gridworld/tmaze_test.cpp
+)
+target_link_libraries(infobot_core_tests PRIVATE infobot_catch_main infobot_runner infobot_flags Catch2::Catch2)
+infobot_link_scenarios(infobot_core_tests)
+catch_discover_tests(infobot_core_tests TEST_PREFIX "core:" PROPERTIES LABELS "core")
+
+# LibTorch tests reuse the agents library's precompiled header.
+add_executable(infobot_agents_tests
+  agents/bottleneck_test.cpp
+)
+target_link_libraries(infobot_agents_tests PRIVATE infobot_catch_main infobot_agents Catch2::Catch2)
+target_precompile_headers(infobot_agents_tests REUSE_FROM infobot_agents)
+infobot_link_scenarios(infobot_agents_tests)
+catch_discover_tests(infobot_agents_tests TEST_PREFIX "agents:" PROPERTIES LABELS "agents")
+
+# The command line, exit codes and messages, through the real binary.
+add_test(NAME cli:smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:infobot>
+                                     ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli:smoke PROPERTIES LABELS "cli")

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# tests/cli/cli_test.sh BIN SOURCE_DIR — the command line through the real binary: exit codes and
+# one-line messages.
+set -u
+bin=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() {  # check NAME EXPECTED_STATUS PATTERN -- command...
+  local name=$1 want=$2 pattern=$3
+  shift 4
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local got=$?
+  if [ "$got" != "$want" ]; then
+    echo "FAIL $name: exit $got, expected $want"; cat "$tmp/out" "$tmp/err"; fail=1; return
+  fi
+  if ! grep -q -- "$pattern" "$tmp/out" "$tmp/err"; then
+    echo "FAIL $name: output lacks '$pattern'"; cat "$tmp/out" "$tmp/err"; fail=1; return
+  fi
+  if [ "$want" = 2 ] && [ "$(wc -l <"$tmp/err")" != 1 ]; then
+    echo "FAIL $name: a config error must be one line on stderr"; cat "$tmp/err"; fail=1; return
+  fi
+  echo "ok   $name"
+}
+
+check list 0 "gridworld/tmaze" -- "$bin" list
+check list-table 0 "corridor_length" -- "$bin" list
+check validate-preset 0 "ok" -- "$bin" validate "$src/scenarios/presets/tmaze_random.json"
+echo '{"name": "x", "scenario": {"name": "gridworld/tmaze", "params": {"num_agents": "three"}}}' >"$tmp/bad.json"
+check validate-bad 2 "bad.json:/scenario/params/num_agents: unknown key" -- "$bin" validate "$tmp/bad.json"
+printf '{\n "name": "x",\n' >"$tmp/trunc.json"
+check validate-malformed 2 "invalid JSON at line" -- "$bin" validate "$tmp/trunc.json"
+check validate-missing 2 "cannot open the file" -- "$bin" validate "$tmp/none.json"
+check no-command 2 "error" -- "$bin"
+check unknown-option 2 "error" -- "$bin" run "$tmp/bad.json" --bogus
+check help 0 "Usage" -- "$bin" run --help
+echo '{"name": "tiny", "scenario": {"name": "gridworld/tmaze"}, "budget": {"env_steps": 400, "num_envs": 4}, "seeds": 2}' >"$tmp/tiny.json"
+check run-random 0 "mean episode return over 2 seed" -- "$bin" run "$tmp/tiny.json"
+if [ $fail = 0 ]; then echo "cli: all passed"; fi
+exit $fail

@@ -1,0 +1,155 @@
+// tests/scenarios/conformance_test.cpp — one suite over every registered scenario (default
+// parameters): random rollouts stay in the declared spaces, values are finite, a seed fixes the
+// trajectory and different seeds differ, a batch equals single instances, episodes end by the
+// rules, and stepping allocates nothing.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+
+#include "scenarios/rng.h"
+#include "scenarios/scenario.h"
+#include "scenarios/vector_env.h"
+#include "tests/alloc_counter.h"
+
+using namespace infobot;
+using namespace infobot::scenarios;
+
+namespace {
+
+constexpr int kSteps = 2000;
+
+// Random actions for instance i of `env` drawn from `rng`.
+void RandomActions(VectorEnv& env, int i, Rng& rng) {
+  const ScenarioInfo& in = env.info();
+  int32_t* d = env.discrete_actions() + static_cast<size_t>(i) * in.discrete_size();
+  float* c = env.continuous_actions() + static_cast<size_t>(i) * in.continuous_size();
+  for (const auto& a : in.agents) {
+    for (int32_t n : a.discrete_actions.nvec()) *d++ = static_cast<int32_t>(rng.UniformInt(static_cast<uint32_t>(n)));
+    for (int k = 0; k < a.continuous_actions.size(); ++k) {
+      const float lo = std::isfinite(a.continuous_actions.low()) ? a.continuous_actions.low() : -2.f;
+      const float hi = std::isfinite(a.continuous_actions.high()) ? a.continuous_actions.high() : 2.f;
+      *c++ = static_cast<float>(rng.Uniform(lo, hi));
+    }
+  }
+}
+
+uint64_t Fnv(uint64_t h, const void* data, size_t bytes) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 0x100000001B3ull;
+  return h;
+}
+
+// Hash of instance i's observations, goals, rewards and ends over a random rollout.
+uint64_t Rollout(const ScenarioPtr& s, int num_envs, uint64_t seed, int first_index, int steps,
+                 std::vector<uint64_t>* per_instance) {
+  VectorEnv env(s, num_envs, seed, first_index);
+  const ScenarioInfo& in = s->info();
+  std::vector<Rng> policy;
+  for (int i = 0; i < num_envs; ++i) policy.emplace_back(SeedFor(99, static_cast<uint64_t>(first_index + i)));
+  per_instance->assign(num_envs, 0xcbf29ce484222325ull);
+  env.Reset();
+  for (int t = 0; t < steps; ++t) {
+    for (int i = 0; i < num_envs; ++i) RandomActions(env, i, policy[i]);
+    env.Step();
+    for (int i = 0; i < num_envs; ++i) {
+      uint64_t& h = (*per_instance)[i];
+      h = Fnv(h, env.obs() + static_cast<size_t>(i) * in.obs_size(), sizeof(float) * in.obs_size());
+      h = Fnv(h, env.goal() + static_cast<size_t>(i) * in.goal_size(), sizeof(float) * in.goal_size());
+      h = Fnv(h, env.reward() + static_cast<size_t>(i) * in.num_agents(), sizeof(float) * in.num_agents());
+      h = Fnv(h, env.terminated() + i, 1);
+      h = Fnv(h, env.truncated() + i, 1);
+    }
+  }
+  uint64_t all = 0xcbf29ce484222325ull;
+  for (uint64_t h : *per_instance) all = Fnv(all, &h, sizeof(h));
+  return all;
+}
+
+}  // namespace
+
+TEST_CASE("conformance: every registered scenario", "[conformance]") {
+  const auto names = Registry::Get().Names();
+  REQUIRE_FALSE(names.empty());
+  for (const auto& name : names) {
+    DYNAMIC_SECTION(name) {
+      const ScenarioPtr s = MakeScenario(name);
+      const ScenarioInfo& in = s->info();
+      INFO("scenario " << name);
+      REQUIRE(in.name == name);
+      REQUIRE(in.num_agents() >= 1);
+      REQUIRE(in.max_episode_steps >= 1);
+      for (const auto& a : in.agents) {
+        REQUIRE(a.observation.kind() == Space::Kind::kBox);
+        REQUIRE(a.goal.kind() == Space::Kind::kBox);
+        REQUIRE(a.continuous_actions.kind() == Space::Kind::kBox);
+        REQUIRE(a.discrete_actions.is_discrete());
+        REQUIRE(a.discrete_actions.size() + a.continuous_actions.size() > 0);
+      }
+
+      SECTION("random rollouts stay in the spaces, values finite, episodes end by the rules") {
+        const int B = 8;
+        VectorEnv env(s, B, 11);
+        Rng rng(5);
+        env.Reset();
+        std::vector<int> expected_elapsed(B, 0);
+        int episodes = 0;
+        for (int t = 0; t < kSteps; ++t) {
+          for (int i = 0; i < B; ++i) RandomActions(env, i, rng);
+          env.Step();
+          for (int i = 0; i < B; ++i) {
+            for (int a = 0; a < in.num_agents(); ++a) {
+              const AgentSpec& spec = in.agents[a];
+              const float* o = env.obs() + static_cast<size_t>(i) * in.obs_size() + in.obs_offset(a);
+              const float* g = env.goal() + static_cast<size_t>(i) * in.goal_size() + in.goal_offset(a);
+              REQUIRE(spec.observation.Contains(o));
+              REQUIRE(spec.goal.Contains(g));
+              REQUIRE(std::isfinite(env.reward()[i * in.num_agents() + a]));
+            }
+            ++expected_elapsed[i];
+            REQUIRE_FALSE((env.terminated()[i] && env.truncated()[i]));
+            REQUIRE(env.episode_done()[i] == (env.terminated()[i] || env.truncated()[i]));
+            if (env.truncated()[i]) REQUIRE(expected_elapsed[i] == in.max_episode_steps);
+            REQUIRE(expected_elapsed[i] <= in.max_episode_steps);
+            if (env.episode_done()[i]) {
+              REQUIRE(env.episode_length()[i] == expected_elapsed[i]);
+              REQUIRE(std::isfinite(env.episode_return()[i]));
+              for (size_t m = 0; m < in.metric_names.size(); ++m)
+                REQUIRE(std::isfinite(env.episode_metrics()[i * in.metric_names.size() + m]));
+              expected_elapsed[i] = 0;
+              ++episodes;
+            }
+            REQUIRE(env.elapsed_steps()[i] == expected_elapsed[i]);
+          }
+        }
+        CHECK(episodes > 0);
+      }
+
+      SECTION("same seed, same trajectory; different seeds differ") {
+        std::vector<uint64_t> a, b, c;
+        CHECK(Rollout(s, 4, 1, 0, 500, &a) == Rollout(s, 4, 1, 0, 500, &b));
+        CHECK(Rollout(s, 4, 1, 0, 500, &a) != Rollout(s, 4, 2, 0, 500, &c));
+      }
+
+      SECTION("a batch of B instances equals B single instances") {
+        std::vector<uint64_t> batch, single;
+        Rollout(s, 4, 3, 0, 300, &batch);
+        for (int i = 0; i < 4; ++i) {
+          Rollout(s, 1, 3, i, 300, &single);
+          CHECK(single[0] == batch[i]);
+        }
+      }
+
+      SECTION("stepping (auto-resets included) allocates nothing") {
+        VectorEnv env(s, 4, 1);
+        Rng rng(2);
+        env.Reset();
+        testing::StartCountingAllocations();
+        for (int t = 0; t < 500; ++t) {
+          for (int i = 0; i < 4; ++i) RandomActions(env, i, rng);
+          env.Step();
+        }
+        CHECK(testing::StopCountingAllocations() == 0);
+      }
+    }
+  }
+}
