@@ -2,6 +2,12 @@
 # built once here and reused by every other LibTorch target (REUSE_FROM).
 add_library(infobot_agents STATIC
   bottleneck.cpp
+  distributions.cpp
+  policy.cpp
+  trainer.cpp
+  a2c.cpp
+  ppo.cpp
+  reinforce.cpp
 )
 target_link_libraries(infobot_agents PUBLIC infobot_scenarios ${TORCH_LIBRARIES})
 target_include_directories(infobot_agents SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})

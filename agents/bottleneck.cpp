@@ -22,15 +22,13 @@ BottleneckImpl::BottleneckImpl(const BottleneckOptions& options) : options_(opti
     prior_ = register_module("prior", torch::nn::Linear(options_.state_dim, 2 * options_.z_dim));
 }
 
-BottleneckOutput BottleneckImpl::forward(const torch::Tensor& h, const torch::Tensor& g, bool sample,
-                                         c10::optional<at::Generator> generator) {
+BottleneckOutput BottleneckImpl::forward(const torch::Tensor& h, const torch::Tensor& g, const torch::Tensor& eps) {
   BottleneckOutput out;
   const auto stats = encoder_->forward(options_.goal_dim > 0 ? torch::cat({h, g}, -1) : h);
   auto parts = stats.chunk(2, -1);
   out.mu = parts[0];
   out.logvar = parts[1].clamp(options_.min_logvar, options_.max_logvar);
-  if (sample) {
-    const auto eps = at::normal(0.0, 1.0, out.mu.sizes(), generator, out.mu.options());
+  if (eps.defined()) {
     out.z = out.mu + torch::exp(0.5 * out.logvar) * eps;
   } else {
     out.z = out.mu;

@@ -39,10 +39,10 @@ torch::Tensor GaussianKL(const torch::Tensor& mu_p, const torch::Tensor& lv_p, c
 class BottleneckImpl : public torch::nn::Module {
  public:
   explicit BottleneckImpl(const BottleneckOptions& options);
-  // `sample`: draw z with the reparameterisation trick (training) or use the mean (evaluation).
-  // `generator`: the trainer's own generator (no global random state).
-  BottleneckOutput forward(const torch::Tensor& h, const torch::Tensor& g, bool sample,
-                           c10::optional<at::Generator> generator = c10::nullopt);
+  // `eps`: standard-normal noise [B, z_dim] for the reparameterised sample z = mu + sigma * eps
+  // (training; the trainer draws it from its own generator and keeps it, so the update sees the
+  // same z as the rollout), or an undefined tensor for the mean (evaluation).
+  BottleneckOutput forward(const torch::Tensor& h, const torch::Tensor& g, const torch::Tensor& eps);
   const BottleneckOptions& options() const { return options_; }
   // The encoder's parameters alone (what a transfer run loads and freezes).
   torch::nn::Linear encoder() const { return encoder_; }

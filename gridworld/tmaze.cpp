@@ -101,7 +101,6 @@ class TMazeEnv : public scenarios::Env {
     return done;
   }
 
- private:
   void Write(const EnvIO& io) const {
     const int A = spec_.arm_, C = spec_.corridor_;
     if (spec_.onehot_obs_) {
@@ -121,6 +120,23 @@ class TMazeEnv : public scenarios::Env {
     }
   }
 
+  void SaveState(scenarios::StateWriter& w) const override {
+    w.Put(x_);
+    w.Put(y_);
+    w.Put(side_);
+    w.PutRng(rng_);
+  }
+  void LoadState(scenarios::StateReader& r) override {
+    x_ = r.Get<int>();
+    y_ = r.Get<int>();
+    side_ = r.Get<int>();
+    r.GetRng(rng_);
+  }
+  // The agent's cell (for decision-state maps and tests).
+  int x() const { return x_; }
+  int y() const { return y_; }
+
+ private:
   const TMaze& spec_;
   int x_ = 0, y_ = 0, side_ = 0;
 };

@@ -26,6 +26,11 @@ int ScenarioInfo::continuous_offset(int a) const {
   return off;
 }
 
+void StateReader::Need(size_t n) const {
+  if (pos_ + n > size_)
+    throw RuntimeError("environment state is shorter than this scenario's (a checkpoint of another scenario?)");
+}
+
 Registry& Registry::Get() {
   static Registry* registry = new Registry();  // never destroyed: safe during static destruction
   return *registry;

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <string>
@@ -62,6 +63,46 @@ struct ScenarioInfo {
   int continuous_size() const { return continuous_offset(num_agents()); }
 };
 
+// Byte streams for Env::SaveState / LoadState. Reading past the end, or a size mismatch, is a
+// RuntimeError (a checkpoint from another scenario or version).
+class StateWriter {
+ public:
+  template <typename T>
+  void Put(const T& v) {
+    const auto* p = reinterpret_cast<const uint8_t*>(&v);
+    bytes.insert(bytes.end(), p, p + sizeof(T));
+  }
+  void PutRng(const Rng& rng) {
+    uint64_t s[4];
+    rng.GetState(s);
+    for (uint64_t w : s) Put(w);
+  }
+  std::vector<uint8_t> bytes;
+};
+class StateReader {
+ public:
+  StateReader(const uint8_t* data, size_t size) : data_(data), size_(size) {}
+  template <typename T>
+  T Get() {
+    T v;
+    Need(sizeof(T));
+    std::memcpy(&v, data_ + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  void GetRng(Rng& rng) {
+    uint64_t s[4];
+    for (auto& w : s) w = Get<uint64_t>();
+    rng.SetState(s);
+  }
+  bool done() const { return pos_ == size_; }
+
+ private:
+  void Need(size_t n) const;
+  const uint8_t* data_;
+  size_t size_, pos_ = 0;
+};
+
 class Env {
  public:
   virtual ~Env() = default;
@@ -70,6 +111,10 @@ class Env {
   // Applies the actions (already checked against the spaces); writes obs, goal, reward and metrics.
   // Returns true when the episode terminated. Must not allocate.
   virtual bool Step(const EnvIO& io) = 0;
+  // The instance's whole mutable state (generator included) as bytes, for checkpoints: loading it
+  // into an instance of the same scenario continues the exact same trajectory.
+  virtual void SaveState(StateWriter& w) const = 0;
+  virtual void LoadState(StateReader& r) = 0;
 
  protected:
   explicit Env(uint64_t seed) : rng_(seed) {}

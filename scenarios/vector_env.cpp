@@ -114,3 +114,46 @@ void VectorEnv::Step() {
 }
 
 }  // namespace infobot::scenarios
+
+namespace infobot::scenarios {
+
+namespace {
+template <typename T>
+void PutVec(StateWriter& w, const std::vector<T>& v) {
+  w.Put<uint64_t>(v.size());
+  for (const T& x : v) w.Put(x);
+}
+template <typename T>
+void GetVec(StateReader& r, std::vector<T>& v) {
+  if (r.Get<uint64_t>() != v.size()) throw RuntimeError("environment state has another batch layout");
+  for (T& x : v) x = r.Get<T>();
+}
+}  // namespace
+
+std::vector<uint8_t> VectorEnv::SaveState() const {
+  StateWriter w;
+  w.Put<uint64_t>(0x696e666f626f7431ull);  // "infobot1"
+  w.Put<int32_t>(num_envs_);
+  for (const auto& e : envs_) e->SaveState(w);
+  PutVec(w, obs_);
+  PutVec(w, goal_);
+  PutVec(w, running_return_);
+  PutVec(w, metrics_);
+  PutVec(w, elapsed_);
+  return w.bytes;
+}
+
+void VectorEnv::LoadState(const std::vector<uint8_t>& bytes) {
+  StateReader r(bytes.data(), bytes.size());
+  if (r.Get<uint64_t>() != 0x696e666f626f7431ull) throw RuntimeError("not an infobot environment state");
+  if (r.Get<int32_t>() != num_envs_) throw RuntimeError("environment state has another number of instances");
+  for (auto& e : envs_) e->LoadState(r);
+  GetVec(r, obs_);
+  GetVec(r, goal_);
+  GetVec(r, running_return_);
+  GetVec(r, metrics_);
+  GetVec(r, elapsed_);
+  if (!r.done()) throw RuntimeError("environment state is longer than this scenario's (a checkpoint of another scenario?)");
+}
+
+}  // namespace infobot::scenarios

@@ -52,6 +52,13 @@ class VectorEnv {
   const float* episode_metrics() const { return episode_metrics_.data(); }  // [B][metrics]
   const int32_t* elapsed_steps() const { return elapsed_.data(); }         // steps into the current episode
 
+  // Every instance's state and the batch's own buffers, for checkpoints; LoadState continues the
+  // exact trajectory. A state from another scenario or batch size is a RuntimeError.
+  std::vector<uint8_t> SaveState() const;
+  void LoadState(const std::vector<uint8_t>& bytes);
+  // Instance i (for scenario-specific probes such as the decision-state map).
+  const Env& env(int i) const { return *envs_[i]; }
+
  private:
   EnvIO IO(int i);
   void CheckActions(int i) const;

@@ -2,7 +2,9 @@
 include(${Catch2_DIR}/Catch.cmake)
 
 add_library(infobot_catch_main OBJECT main.cpp)
-target_link_libraries(infobot_catch_main PUBLIC Catch2::Catch2)
+target_link_libraries(infobot_catch_main PUBLIC Catch2::Catch2 infobot_flags)
+# Catch2's own main trips GCC 12's -Wmaybe-uninitialized inside <regex> under ASan; it is not our code.
+target_compile_options(infobot_catch_main PRIVATE -Wno-error)
 
 # Environment and API tests: no LibTorch, quick to build.
 add_executable(infobot_core_tests
@@ -20,9 +22,13 @@ catch_discover_tests(infobot_core_tests TEST_PREFIX "core:" PROPERTIES LABELS "c
 
 # LibTorch tests reuse the agents library's precompiled header.
 add_executable(infobot_agents_tests
+  agents/main.cpp
   agents/bottleneck_test.cpp
+  agents/a2c_test.cpp
+  agents/ppo_test.cpp
+  agents/reinforce_test.cpp
 )
-target_link_libraries(infobot_agents_tests PRIVATE infobot_catch_main infobot_agents Catch2::Catch2)
+target_link_libraries(infobot_agents_tests PRIVATE infobot_agents infobot_flags Catch2::Catch2)
 target_precompile_headers(infobot_agents_tests REUSE_FROM infobot_agents)
 infobot_link_scenarios(infobot_agents_tests)
 catch_discover_tests(infobot_agents_tests TEST_PREFIX "agents:" PROPERTIES LABELS "agents")

@@ -20,6 +20,11 @@ size_t StopCountingAllocations() {
 }
 }  // namespace infobot::testing
 
+#if defined(__SANITIZE_ADDRESS__)
+bool infobot::testing::CountingAvailable() { return false; }
+#else
+bool infobot::testing::CountingAvailable() { return true; }
+
 void* operator new(std::size_t n) {
   if (counting) ++count;
   if (void* p = std::malloc(n ? n : 1)) return p;
@@ -30,3 +35,4 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#endif

@@ -6,4 +6,6 @@
 namespace infobot::testing {
 void StartCountingAllocations();
 size_t StopCountingAllocations();  // allocations since Start()
+// False in sanitizer builds: ASan owns operator new there, so allocations are not counted.
+bool CountingAvailable();
 }  // namespace infobot::testing

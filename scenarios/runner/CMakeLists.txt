@@ -17,4 +17,5 @@ target_link_libraries(infobot_runner PUBLIC infobot_scenarios)
 
 add_executable(infobot main.cpp)
 target_link_libraries(infobot PRIVATE infobot_runner CLI11::CLI11)
+set_target_properties(infobot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 infobot_link_scenarios(infobot)

@@ -25,14 +25,15 @@ TEST_CASE("bottleneck: shapes, mean in evaluation, seeded samples in training", 
   o.z_dim = 3;
   Bottleneck b(o);
   const auto h = torch::randn({4, 5}), g = torch::randn({4, 2});
-  const auto eval = b->forward(h, g, false);
+  const auto eval = b->forward(h, g, torch::Tensor());
   CHECK(eval.z.sizes() == torch::IntArrayRef({4, 3}));
   CHECK(eval.kl.sizes() == torch::IntArrayRef({4}));
   CHECK(eval.decoder_input.sizes() == torch::IntArrayRef({4, 8}));
   CHECK(torch::equal(eval.z, eval.mu));
   CHECK((eval.kl >= -1e-6).all().item<bool>());
-  auto g1 = at::make_generator<at::CPUGeneratorImpl>(7), g2 = at::make_generator<at::CPUGeneratorImpl>(7);
-  const auto s1 = b->forward(h, g, true, g1), s2 = b->forward(h, g, true, g2);
+  auto gen = at::make_generator<at::CPUGeneratorImpl>(7);
+  const auto eps = at::normal(0.0, 1.0, {4, 3}, gen);
+  const auto s1 = b->forward(h, g, eps), s2 = b->forward(h, g, eps);
   CHECK(torch::equal(s1.z, s2.z));
   CHECK_FALSE(torch::equal(s1.z, s1.mu));
 }
@@ -49,6 +50,6 @@ TEST_CASE("bottleneck: KL is zero when the encoder ignores the goal and matches 
   b->encoder()->weight.slice(1, 3, 5).zero_();
   b->encoder()->weight.slice(1, 0, 3).copy_(b->prior_net()->weight);
   b->encoder()->bias.copy_(b->prior_net()->bias);
-  const auto out = b->forward(torch::randn({6, 3}), torch::randn({6, 2}), false);
+  const auto out = b->forward(torch::randn({6, 3}), torch::randn({6, 2}), torch::Tensor());
   CHECK(out.kl.abs().max().item<float>() < 1e-5);
 }

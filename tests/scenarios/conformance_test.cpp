@@ -140,6 +140,10 @@ TEST_CASE("conformance: every registered scenario", "[conformance]") {
       }
 
       SECTION("stepping (auto-resets included) allocates nothing") {
+        if (!testing::CountingAvailable()) {
+          WARN("allocation counting is off in sanitizer builds");
+          return;
+        }
         VectorEnv env(s, 4, 1);
         Rng rng(2);
         env.Reset();

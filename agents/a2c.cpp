@@ -1,0 +1,120 @@
+// agents/a2c.cpp — see a2c.h. The whole algorithm is Update(): rollout, returns, one step.
+#include "agents/a2c.h"
+
+#include <chrono>
+
+namespace infobot::agents {
+
+namespace {
+double Since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+A2C::A2C(scenarios::VectorEnv& env, Policy policy, const A2COptions& options)
+    : Trainer(env, std::move(policy), options.common), options_(options) {
+  optimizer_ = std::make_unique<torch::optim::RMSprop>(
+      policy_->parameters(),
+      torch::optim::RMSpropOptions(options.common.lr).alpha(options.rms_alpha).eps(options.rms_eps));
+}
+
+UpdateStats A2C::Update() {
+  using Clock = std::chrono::steady_clock;
+  UpdateStats stats;
+  const int T = options_.n_steps;
+  const int64_t N = io_.rows();
+  const double gamma = common_.gamma, beta = common_.beta;
+  std::vector<torch::Tensor> obs, goal, eps, disc, cont, rewards, dones, starts, kls;
+  const torch::Tensor h0 = hidden_.defined() ? hidden_.clone() : torch::Tensor();
+  torch::Tensor last_done = torch::zeros({N});
+
+  // 1. Rollout: T steps of N rows with the current policy (no gradients).
+  for (int t = 0; t < T; ++t) {
+    auto t0 = Clock::now();
+    torch::Tensor d, c, kl, next_hidden;
+    {
+      torch::NoGradGuard no_grad;
+      const auto e = Noise(N);
+      auto out = policy_->forward(obs_, goal_, hidden_, e);
+      out.dist.Sample(gen_, &d, &c);
+      kl = out.kl;
+      next_hidden = out.hidden;
+      eps.push_back(e);
+    }
+    obs.push_back(obs_);
+    goal.push_back(goal_);
+    disc.push_back(d);
+    cont.push_back(c);
+    kls.push_back(kl);
+    starts.push_back(t == 0 ? torch::zeros({N}) : last_done);
+    stats.seconds_forward += Since(t0);
+
+    t0 = Clock::now();
+    io_.WriteActions(d, c);
+    env_.Step();
+    auto r = io_.Reward();
+    const auto done = io_.Done();
+    const auto truncated = io_.Truncated();
+    io_.CollectEpisodes(&episode_log_, common_.episode_window, &episodes_);
+    stats.seconds_env += Since(t0);
+
+    t0 = Clock::now();
+    if (bonus_) {
+      const auto b = bonus_->Compute(obs_, goal_);
+      stats.bonus += b.mean().item<double>() / T;
+      r = r + b;
+    }
+    if (truncated.any().item<bool>()) {  // bootstrap a time-limit end from its final observation
+      torch::NoGradGuard no_grad;
+      r = r + gamma * truncated * policy_->Value(io_.FinalObs(), io_.FinalGoal(), hidden_);
+    }
+    rewards.push_back(r - beta * kl);  // the modified reward r - beta * KL
+    dones.push_back(done);
+    last_done = done;
+    if (next_hidden.defined()) hidden_ = next_hidden * (1.0 - done).unsqueeze(1);
+    obs_ = io_.Obs();
+    goal_ = io_.Goal();
+    env_steps_ += env_.num_envs();
+    stats.seconds_forward += Since(t0);
+  }
+
+  // 2. n-step returns, bootstrapped from the value of the next observation.
+  auto t0 = Clock::now();
+  torch::Tensor R;
+  {
+    torch::NoGradGuard no_grad;
+    R = policy_->Value(obs_, goal_, hidden_);
+  }
+  std::vector<torch::Tensor> returns(T);
+  for (int t = T - 1; t >= 0; --t) {
+    R = rewards[t] + gamma * R * (1.0 - dones[t]);
+    returns[t] = R;
+  }
+
+  // 3. One gradient step on the whole rollout (same bottleneck noise as the rollout).
+  const auto out = policy_->Sequence(torch::stack(obs), torch::stack(goal), h0, torch::stack(starts),
+                                     policy_->has_bottleneck() ? torch::stack(eps) : torch::Tensor());
+  const auto flat_d = disc[0].defined() ? torch::cat(disc) : torch::Tensor();
+  const auto flat_c = cont[0].defined() ? torch::cat(cont) : torch::Tensor();
+  const auto log_prob = out.dist.LogProb(flat_d, flat_c);
+  const auto advantages = torch::cat(returns) - out.value;
+  const auto policy_loss = -(advantages.detach() * log_prob).mean();
+  const auto value_loss = advantages.pow(2).mean();
+  const auto entropy = out.dist.Entropy().mean();
+  const auto kl = out.kl.mean();
+  CheckFinite(policy_loss, "the policy loss");
+  CheckFinite(value_loss, "the value loss");
+  CheckFinite(kl, "the bottleneck KL");
+  stats.seconds_forward += Since(t0);
+  t0 = Clock::now();
+  Step(policy_loss + common_.value_coef * value_loss - common_.entropy_coef * entropy + beta * kl);
+  stats.seconds_backward += Since(t0);
+
+  stats.policy_loss = policy_loss.item<double>();
+  stats.value_loss = value_loss.item<double>();
+  stats.entropy = entropy.item<double>();
+  stats.kl = kl.item<double>();
+  return Finish(stats);
+}
+
+}  // namespace infobot::agents

@@ -1,0 +1,174 @@
+// agents/policy.cpp — see policy.h.
+#include "agents/policy.h"
+
+#include "scenarios/error.h"
+
+namespace infobot::agents {
+
+namespace {
+
+torch::nn::Sequential Mlp(int in, const std::vector<int>& hidden) {
+  torch::nn::Sequential s;
+  for (int h : hidden) {
+    s->push_back(torch::nn::Linear(in, h));
+    s->push_back(torch::nn::Tanh());
+    in = h;
+  }
+  return s;
+}
+
+std::vector<int> ReadSizes(const Json* v, const std::string& path, std::vector<int> fallback) {
+  if (!v) return fallback;
+  if (!v->is_array() || v->empty()) throw ConfigError(path, "expected a non-empty list of layer sizes, got " + DescribeValue(*v));
+  std::vector<int> out;
+  for (size_t i = 0; i < v->size(); ++i) out.push_back(static_cast<int>(ReadInt((*v)[i], JoinPath(path, i), 1, 4096)));
+  return out;
+}
+
+}  // namespace
+
+Json NetworkOptions::ToJson() const {
+  return Json{{"body", body},     {"feature_dim", feature_dim}, {"actor_hidden", actor_hidden},
+              {"critic_hidden", critic_hidden}, {"bottleneck", bottleneck}, {"z_dim", z_dim},
+              {"prior", prior},   {"init_log_std", init_log_std}};
+}
+
+NetworkOptions NetworkOptions::FromJson(const Json& j, const std::string& path) {
+  NetworkOptions o;
+  ObjectReader r(j, path);
+  o.body = r.Choice("body", o.body, {"mlp", "cnn", "gru"});
+  o.feature_dim = static_cast<int>(r.Int("feature_dim", o.feature_dim, 1, 4096));
+  o.actor_hidden = ReadSizes(r.Optional("actor_hidden"), r.PathOf("actor_hidden"), o.actor_hidden);
+  o.critic_hidden = ReadSizes(r.Optional("critic_hidden"), r.PathOf("critic_hidden"), o.critic_hidden);
+  o.bottleneck = r.Choice("bottleneck", o.bottleneck, {"kl", "none"});
+  o.z_dim = static_cast<int>(r.Int("z_dim", o.z_dim, 1, 1024));
+  o.prior = r.Choice("prior", o.prior, {"normal", "learned"});
+  o.init_log_std = r.Float("init_log_std", o.init_log_std, -5.0, 2.0);
+  r.Finish();
+  return o;
+}
+
+Json NetworkShape::ToJson() const {
+  return Json{{"obs_shape", obs_shape}, {"goal_dim", goal_dim}, {"nvec", nvec}, {"box_dim", box_dim}};
+}
+
+PolicyImpl::PolicyImpl(const NetworkShape& shape, const NetworkOptions& options) : shape_(shape), options_(options) {
+  int obs_flat = 1;
+  for (int d : shape_.obs_shape) obs_flat *= d;
+  if (options_.body == "mlp") {
+    state_dim_ = obs_flat;
+  } else if (options_.body == "cnn") {
+    if (shape_.obs_shape.size() != 3)
+      throw ConfigError("/agent/network/body", "the cnn body needs a [C, H, W] observation; this scenario's is " +
+                                                   Json(shape_.obs_shape).dump() + " (use \"mlp\" or \"gru\")");
+    const int c = shape_.obs_shape[0], hgt = shape_.obs_shape[1], wid = shape_.obs_shape[2];
+    // Small grids (MiniGrid views are 7x7): two 2x2 convolutions keep spatial detail.
+    cnn_ = register_module("cnn", torch::nn::Sequential(torch::nn::Conv2d(torch::nn::Conv2dOptions(c, 16, 2)),
+                                                        torch::nn::ReLU(),
+                                                        torch::nn::Conv2d(torch::nn::Conv2dOptions(16, 32, 2)),
+                                                        torch::nn::ReLU(), torch::nn::Flatten()));
+    const int flat = 32 * std::max(1, hgt - 2) * std::max(1, wid - 2);
+    feature_ = register_module("feature", torch::nn::Linear(flat, options_.feature_dim));
+    state_dim_ = options_.feature_dim;
+  } else {
+    INFOBOT_CHECK(options_.body == "gru");
+    feature_ = register_module("feature", torch::nn::Linear(obs_flat, options_.feature_dim));
+    gru_ = register_module("gru", torch::nn::GRUCell(options_.feature_dim, options_.feature_dim));
+    state_dim_ = options_.feature_dim;
+  }
+  int actor_in = state_dim_ + shape_.goal_dim;
+  if (has_bottleneck()) {
+    BottleneckOptions bo;
+    bo.state_dim = state_dim_;
+    bo.goal_dim = shape_.goal_dim;
+    bo.z_dim = options_.z_dim;
+    bo.prior = options_.prior;
+    bottleneck_ = register_module("bottleneck", Bottleneck(bo));
+    actor_in = state_dim_ + options_.z_dim;
+  }
+  actor_ = register_module("actor", Mlp(actor_in, options_.actor_hidden));
+  critic_ = register_module("critic", Mlp(state_dim_ + shape_.goal_dim, options_.critic_hidden));
+  int64_t n_logits = 0;
+  for (int64_t n : shape_.nvec) n_logits += n;
+  if (n_logits > 0) logits_ = register_module("logits", torch::nn::Linear(options_.actor_hidden.back(), n_logits));
+  if (shape_.box_dim > 0) {
+    mean_ = register_module("mean", torch::nn::Linear(options_.actor_hidden.back(), shape_.box_dim));
+    log_std_ = register_parameter("log_std", torch::full({shape_.box_dim}, options_.init_log_std));
+  }
+  value_ = register_module("value", torch::nn::Linear(options_.critic_hidden.back(), 1));
+  // Small output layers: near-uniform initial policy, near-zero initial values (common practice).
+  torch::NoGradGuard no_grad;
+  if (logits_) logits_->weight.mul_(0.01);
+  if (mean_) mean_->weight.mul_(0.01);
+}
+
+torch::Tensor PolicyImpl::Features(const torch::Tensor& obs) {
+  if (options_.body == "mlp") return obs.flatten(1);
+  if (options_.body == "cnn") return torch::relu(feature_->forward(cnn_->forward(obs)));
+  return torch::tanh(feature_->forward(obs.flatten(1)));
+}
+
+PolicyOutput PolicyImpl::Heads(const torch::Tensor& h, const torch::Tensor& goal, const torch::Tensor& eps) {
+  torch::Tensor actor_in, kl;
+  if (has_bottleneck()) {
+    const auto b = bottleneck_->forward(h, goal, eps);
+    actor_in = b.decoder_input;
+    kl = b.kl;
+  } else {
+    actor_in = shape_.goal_dim > 0 ? torch::cat({h, goal}, -1) : h;
+    kl = torch::zeros({h.size(0)}, h.options());
+  }
+  const auto a = actor_->forward(actor_in);
+  const auto c = critic_->forward(shape_.goal_dim > 0 ? torch::cat({h, goal}, -1) : h);
+  torch::Tensor logits = logits_ ? logits_->forward(a) : torch::Tensor();
+  torch::Tensor mean = mean_ ? mean_->forward(a) : torch::Tensor();
+  torch::Tensor log_std = mean_ ? log_std_.expand_as(mean) : torch::Tensor();
+  return PolicyOutput{ActionDistribution(shape_.nvec, logits, mean, log_std), value_->forward(c).squeeze(-1), kl,
+                      torch::Tensor()};
+}
+
+PolicyOutput PolicyImpl::forward(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
+                                 const torch::Tensor& eps) {
+  auto h = Features(obs);
+  torch::Tensor next;
+  if (recurrent()) {
+    next = gru_->forward(h, hidden);
+    h = next;
+  }
+  auto out = Heads(h, goal, eps);
+  out.hidden = next;
+  return out;
+}
+
+PolicyOutput PolicyImpl::Sequence(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& h0,
+                                  const torch::Tensor& starts, const torch::Tensor& eps) {
+  const int64_t T = obs.size(0), N = obs.size(1);
+  auto flat_obs = obs.flatten(0, 1);
+  auto flat_goal = goal.flatten(0, 1);
+  auto flat_eps = eps.defined() ? eps.flatten(0, 1) : torch::Tensor();
+  auto h = Features(flat_obs);
+  torch::Tensor last;
+  if (recurrent()) {
+    auto x = h.view({T, N, -1});
+    auto state = h0;
+    std::vector<torch::Tensor> outs;
+    for (int64_t t = 0; t < T; ++t) {
+      state = state * (1.0 - starts[t]).unsqueeze(1);
+      state = gru_->forward(x[t], state);
+      outs.push_back(state);
+    }
+    h = torch::stack(outs).flatten(0, 1);
+    last = state;
+  }
+  auto out = Heads(h, flat_goal, flat_eps);
+  out.hidden = last;
+  return out;
+}
+
+torch::Tensor PolicyImpl::Value(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden) {
+  auto h = Features(obs);
+  if (recurrent()) h = gru_->forward(h, hidden);
+  return value_->forward(critic_->forward(shape_.goal_dim > 0 ? torch::cat({h, goal}, -1) : h)).squeeze(-1);
+}
+
+}  // namespace infobot::agents

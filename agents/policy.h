@@ -1,0 +1,96 @@
+// agents/policy.h — the actor-critic network every trainer uses, with the bottleneck inside.
+//
+//   obs ──body──> h(s) ─┬─────────────[h, g]──> critic (3 x 128) ──> V(s, g)
+//                       │   g ──┐
+//                       └─> bottleneck p(z|s,g) ──> z ──[h, z]──> actor (2 x 128) ──> heads
+//
+// body: "mlp" (h(s) = obs), "cnn" (conv stack over a [C, H, W] observation, then a linear layer),
+// or "gru" (a linear layer, then a GRU cell: the recurrent core for partial observability).
+// bottleneck: "kl" (the InfoBot layer; beta weights its KL) or "none" (the goal-conditioned
+// baseline: the actor reads [h, g] directly and the KL is zero). Heads: one categorical per
+// discrete action component, a diagonal Gaussian (state-independent log-std) for the box part.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "agents/bottleneck.h"
+#include "agents/distributions.h"
+#include "agents/pch.h"
+#include "scenarios/json_reader.h"
+
+namespace infobot::agents {
+
+struct NetworkOptions {
+  std::string body = "mlp";                   // "mlp" | "cnn" | "gru"
+  int feature_dim = 128;                      // cnn / gru feature size
+  std::vector<int> actor_hidden{128, 128};    // the paper's actor
+  std::vector<int> critic_hidden{128, 128, 128};  // the paper's critic
+  std::string bottleneck = "kl";              // "kl" | "none"
+  int z_dim = 16;
+  std::string prior = "normal";               // "normal" | "learned"
+  double init_log_std = 0.0;                  // Gaussian head
+
+  Json ToJson() const;
+  static NetworkOptions FromJson(const Json& j, const std::string& path);  // strict (ConfigError)
+};
+
+// What the network sees of one agent: the scenario's declared sizes.
+struct NetworkShape {
+  std::vector<int> obs_shape;   // [D] or [C, H, W] for the cnn body
+  int goal_dim = 0;
+  std::vector<int64_t> nvec;    // discrete action components
+  int box_dim = 0;              // continuous action size
+  Json ToJson() const;
+};
+
+struct PolicyOutput {
+  ActionDistribution dist;
+  torch::Tensor value;   // [N]
+  torch::Tensor kl;      // [N] bottleneck KL (zeros without a bottleneck)
+  torch::Tensor hidden;  // [N, H] next recurrent state (undefined without a gru body)
+};
+
+class PolicyImpl : public torch::nn::Module {
+ public:
+  PolicyImpl(const NetworkShape& shape, const NetworkOptions& options);
+
+  // One step for N rows. `hidden`: [N, H] for the gru body (ignored otherwise). `eps`: [N, z_dim]
+  // standard-normal noise for the bottleneck sample, or undefined for the mean (evaluation).
+  PolicyOutput forward(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
+                       const torch::Tensor& eps);
+  // T steps of N rows: obs [T, N, ...], goal [T, N, G], eps [T, N, Z] or undefined,
+  // starts [T, N] (1 where a new episode begins at t: the recurrent state is zeroed before t),
+  // h0 [N, H]. Outputs are flattened to T*N rows.
+  PolicyOutput Sequence(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& h0,
+                        const torch::Tensor& starts, const torch::Tensor& eps);
+
+  // The state-value alone (for bootstrapping a truncated episode's final observation).
+  torch::Tensor Value(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden);
+
+  bool recurrent() const { return options_.body == "gru"; }
+  int hidden_size() const { return recurrent() ? options_.feature_dim : 0; }
+  bool has_bottleneck() const { return options_.bottleneck == "kl"; }
+  int z_dim() const { return options_.z_dim; }
+  const NetworkOptions& options() const { return options_; }
+  const NetworkShape& shape() const { return shape_; }
+  Bottleneck bottleneck() const { return bottleneck_; }
+
+ private:
+  torch::Tensor Features(const torch::Tensor& obs);  // the non-recurrent part of the body
+  PolicyOutput Heads(const torch::Tensor& h, const torch::Tensor& goal, const torch::Tensor& eps);
+
+  NetworkShape shape_;
+  NetworkOptions options_;
+  int state_dim_ = 0;
+  torch::nn::Sequential cnn_{nullptr};
+  torch::nn::Linear feature_{nullptr};
+  torch::nn::GRUCell gru_{nullptr};
+  Bottleneck bottleneck_{nullptr};
+  torch::nn::Sequential actor_{nullptr}, critic_{nullptr};
+  torch::nn::Linear logits_{nullptr}, mean_{nullptr}, value_{nullptr};
+  torch::Tensor log_std_;
+};
+TORCH_MODULE(Policy);
+
+}  // namespace infobot::agents

@@ -1,0 +1,329 @@
+// agents/trainer.cpp — see trainer.h.
+#include "agents/trainer.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "scenarios/error.h"
+
+namespace infobot::agents {
+
+using scenarios::ScenarioInfo;
+
+// ---------------------------------------------------------------------------------------------
+// EnvTensors
+
+EnvTensors::EnvTensors(scenarios::VectorEnv& env) : env_(env) {
+  const ScenarioInfo& in = env.info();
+  agents_ = in.num_agents();
+  rows_ = env.num_envs() * agents_;
+  const auto& a0 = in.agents[0];
+  for (const auto& a : in.agents) {
+    if (a.observation.shape() != a0.observation.shape() || a.goal.size() != a0.goal.size() ||
+        a.discrete_actions.nvec() != a0.discrete_actions.nvec() ||
+        a.continuous_actions.size() != a0.continuous_actions.size())
+      throw ConfigError("/scenario", in.name + ": agents declare different spaces (agent \"" + a.name + "\" vs \"" +
+                                         a0.name + "\"); parameter sharing needs identical spaces");
+  }
+  shape_.obs_shape = a0.observation.shape();
+  shape_.goal_dim = a0.goal.size();
+  for (int32_t n : a0.discrete_actions.nvec()) shape_.nvec.push_back(n);
+  shape_.box_dim = a0.continuous_actions.size();
+}
+
+torch::Tensor EnvTensors::Rows(const float* data, int per_agent_size) const {
+  // The buffers are [B][A][size]; rows are B*A. One copy, no per-row work.
+  return torch::from_blob(const_cast<float*>(data), {rows_, per_agent_size}, torch::kFloat32).clone();
+}
+
+torch::Tensor EnvTensors::Obs() const {
+  std::vector<int64_t> sizes{rows_};
+  for (int d : shape_.obs_shape) sizes.push_back(d);
+  int64_t n = 1;
+  for (int d : shape_.obs_shape) n *= d;
+  return Rows(env_.obs(), static_cast<int>(n)).view(sizes);
+}
+torch::Tensor EnvTensors::FinalObs() const {
+  std::vector<int64_t> sizes{rows_};
+  for (int d : shape_.obs_shape) sizes.push_back(d);
+  int64_t n = 1;
+  for (int d : shape_.obs_shape) n *= d;
+  return Rows(env_.final_obs(), static_cast<int>(n)).view(sizes);
+}
+torch::Tensor EnvTensors::Goal() const {
+  return shape_.goal_dim > 0 ? Rows(env_.goal(), shape_.goal_dim) : torch::zeros({rows_, 0});
+}
+torch::Tensor EnvTensors::FinalGoal() const {
+  return shape_.goal_dim > 0 ? Rows(env_.final_goal(), shape_.goal_dim) : torch::zeros({rows_, 0});
+}
+torch::Tensor EnvTensors::Reward() const { return Rows(env_.reward(), 1).view({rows_}); }
+
+namespace {
+torch::Tensor PerAgent(const uint8_t* flags, int B, int A) {
+  auto t = torch::from_blob(const_cast<uint8_t*>(flags), {B}, torch::kUInt8).to(torch::kFloat32);
+  return t.repeat_interleave(A);
+}
+}  // namespace
+
+torch::Tensor EnvTensors::Terminated() const { return PerAgent(env_.terminated(), env_.num_envs(), agents_); }
+torch::Tensor EnvTensors::Truncated() const { return PerAgent(env_.truncated(), env_.num_envs(), agents_); }
+torch::Tensor EnvTensors::Done() const { return PerAgent(env_.episode_done(), env_.num_envs(), agents_); }
+
+void EnvTensors::WriteActions(const torch::Tensor& discrete, const torch::Tensor& continuous) {
+  if (discrete.defined() && discrete.numel() > 0) {
+    const auto d = discrete.to(torch::kInt32).contiguous();
+    std::memcpy(env_.discrete_actions(), d.data_ptr<int32_t>(), sizeof(int32_t) * d.numel());
+  }
+  if (continuous.defined() && continuous.numel() > 0) {
+    const auto& box = env_.info().agents[0].continuous_actions;
+    auto c = continuous.contiguous();
+    if (std::isfinite(box.low()) && std::isfinite(box.high())) c = c.clamp(box.low(), box.high()).contiguous();
+    std::memcpy(env_.continuous_actions(), c.data_ptr<float>(), sizeof(float) * c.numel());
+  }
+}
+
+void EnvTensors::CollectEpisodes(std::deque<EpisodeRecord>* log, size_t window, int64_t* count) const {
+  const size_t M = env_.info().metric_names.size();
+  for (int i = 0; i < env_.num_envs(); ++i) {
+    if (!env_.episode_done()[i]) continue;
+    EpisodeRecord r;
+    r.ret = env_.episode_return()[i];
+    r.length = env_.episode_length()[i];
+    r.metrics.assign(env_.episode_metrics() + i * M, env_.episode_metrics() + (i + 1) * M);
+    log->push_back(std::move(r));
+    if (log->size() > window) log->pop_front();
+    ++*count;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Trainer
+
+Trainer::Trainer(scenarios::VectorEnv& env, Policy policy, const CommonOptions& common)
+    : env_(env),
+      io_(env),
+      policy_(std::move(policy)),
+      common_(common),
+      gen_(at::make_generator<at::CPUGeneratorImpl>(common.seed)) {
+  env_.Reset();
+  obs_ = io_.Obs();
+  goal_ = io_.Goal();
+  if (policy_->recurrent()) hidden_ = torch::zeros({io_.rows(), policy_->hidden_size()});
+}
+
+void Trainer::CheckFinite(const torch::Tensor& value, const char* term) const {
+  if (!torch::isfinite(value).all().item<bool>()) {
+    std::ostringstream s;
+    s << algorithm() << ": " << term << " is not finite (NaN or Inf) at update " << updates_ + 1 << " (env step "
+      << env_steps_ << "); training stopped before the optimiser step, the last checkpoint is intact."
+      << " Lower the learning rate or check the rewards.";
+    throw RuntimeError(s.str());
+  }
+}
+
+void Trainer::Step(torch::Tensor loss) {
+  CheckFinite(loss, "the total loss");
+  optimizer_->zero_grad();
+  loss.backward();
+  const auto norm = torch::nn::utils::clip_grad_norm_(policy_->parameters(), common_.max_grad_norm);
+  if (!std::isfinite(norm)) CheckFinite(torch::tensor(norm), "the gradient norm");
+  optimizer_->step();
+}
+
+torch::Tensor Trainer::Noise(int64_t rows) {
+  if (!policy_->has_bottleneck()) return torch::Tensor();
+  return at::normal(0.0, 1.0, {rows, policy_->z_dim()}, gen_);
+}
+
+UpdateStats Trainer::Finish(UpdateStats s) {
+  s.update = ++updates_;
+  s.env_steps = env_steps_;
+  s.episodes = episodes_;
+  if (!episode_log_.empty()) {
+    const auto& names = env_.info().metric_names;
+    std::vector<double> m(names.size(), 0.0);
+    for (const auto& e : episode_log_) {
+      s.mean_return += e.ret;
+      s.mean_length += e.length;
+      for (size_t k = 0; k < names.size(); ++k) m[k] += e.metrics[k];
+    }
+    const double n = static_cast<double>(episode_log_.size());
+    s.mean_return /= n;
+    s.mean_length /= n;
+    for (size_t k = 0; k < names.size(); ++k) s.episode_metrics.emplace_back(names[k], m[k] / n);
+  }
+  return s;
+}
+
+Json Trainer::Metadata() const {
+  return Json{{"format", "infobot-checkpoint-1"},
+              {"algorithm", algorithm()},
+              {"scenario", env_.info().name},
+              {"num_envs", env_.num_envs()},
+              {"network", policy_->options().ToJson()},
+              {"shape", policy_->shape().ToJson()}};
+}
+
+void Trainer::SaveCheckpoint(const std::string& path) const {
+  torch::serialize::OutputArchive archive;
+  archive.write("metadata", c10::IValue(Metadata().dump()));
+  torch::serialize::OutputArchive net;
+  policy_->save(net);
+  archive.write("policy", net);
+  torch::serialize::OutputArchive opt;
+  optimizer_->save(opt);
+  archive.write("optimizer", opt);
+  archive.write("generator", gen_.get_state());
+  const auto env_state = env_.SaveState();
+  archive.write("env_state", torch::from_blob(const_cast<uint8_t*>(env_state.data()),
+                                              {static_cast<int64_t>(env_state.size())}, torch::kUInt8)
+                                 .clone());
+  archive.write("counters", torch::tensor({env_steps_, updates_, episodes_}, torch::kInt64));
+  archive.write("obs", obs_);
+  archive.write("goal", goal_);
+  if (hidden_.defined()) archive.write("hidden", hidden_);
+  // Episode window (returns, lengths, metrics), so reported means continue seamlessly.
+  std::vector<float> flat;
+  for (const auto& e : episode_log_) {
+    flat.push_back(e.ret);
+    flat.push_back(static_cast<float>(e.length));
+    flat.insert(flat.end(), e.metrics.begin(), e.metrics.end());
+  }
+  archive.write("episodes", torch::tensor(flat.empty() ? std::vector<float>{} : flat, torch::kFloat32));
+
+  const std::string tmp = path + ".tmp";
+  try {
+    archive.save_to(tmp);
+  } catch (const c10::Error& e) {
+    std::remove(tmp.c_str());
+    throw RuntimeError("cannot write checkpoint " + path + " (is the folder writable and the disk not full?)");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw RuntimeError("cannot move the checkpoint into place at " + path);
+  }
+}
+
+void Trainer::LoadCheckpoint(const std::string& path) {
+  torch::serialize::InputArchive archive;
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw RuntimeError("checkpoint " + path + " does not exist or is not readable");
+  }
+  try {
+    archive.load_from(path);
+  } catch (const c10::Error& e) {
+    throw RuntimeError("checkpoint " + path + " is corrupt or not an infobot checkpoint (cannot be read as one)");
+  }
+  c10::IValue meta_value;
+  if (!archive.try_read("metadata", meta_value) || !meta_value.isString())
+    throw RuntimeError("checkpoint " + path + " has no infobot metadata (not an infobot checkpoint)");
+  const Json meta = Json::parse(meta_value.toStringRef(), nullptr, false);
+  const Json want = Metadata();
+  for (const char* key : {"format", "algorithm", "scenario", "num_envs", "network", "shape"}) {
+    if (meta.is_discarded() || !meta.contains(key) || meta[key] != want[key])
+      throw RuntimeError("checkpoint " + path + " does not match this run: its " + key + " is " +
+                         (meta.is_discarded() || !meta.contains(key) ? std::string("missing") : meta[key].dump()) +
+                         ", this run's is " + want[key].dump());
+  }
+  try {
+    torch::serialize::InputArchive net, opt;
+    archive.read("policy", net);
+    policy_->load(net);
+    archive.read("optimizer", opt);
+    optimizer_->load(opt);
+    torch::Tensor t;
+    archive.read("generator", t);
+    gen_.set_state(t);
+    archive.read("env_state", t);
+    std::vector<uint8_t> bytes(t.data_ptr<uint8_t>(), t.data_ptr<uint8_t>() + t.numel());
+    env_.LoadState(bytes);
+    archive.read("counters", t);
+    env_steps_ = t[0].item<int64_t>();
+    updates_ = t[1].item<int64_t>();
+    episodes_ = t[2].item<int64_t>();
+    archive.read("obs", obs_);
+    archive.read("goal", goal_);
+    if (hidden_.defined()) archive.read("hidden", hidden_);
+    archive.read("episodes", t);
+    episode_log_.clear();
+    const size_t M = env_.info().metric_names.size();
+    const float* p = t.data_ptr<float>();
+    for (int64_t i = 0; i + static_cast<int64_t>(2 + M) <= t.numel(); i += static_cast<int64_t>(2 + M)) {
+      EpisodeRecord r;
+      r.ret = p[i];
+      r.length = static_cast<int>(p[i + 1]);
+      r.metrics.assign(p + i + 2, p + i + 2 + M);
+      episode_log_.push_back(std::move(r));
+    }
+  } catch (const c10::Error& e) {
+    throw RuntimeError("checkpoint " + path + " is incomplete or corrupt: " + std::string(e.what_without_backtrace()));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bonuses
+
+uint64_t HashRow(const float* data, int64_t n) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  const auto* p = reinterpret_cast<const unsigned char*>(data);
+  for (int64_t i = 0; i < n * static_cast<int64_t>(sizeof(float)); ++i) h = (h ^ p[i]) * 0x100000001B3ull;
+  return h;
+}
+
+namespace {
+// 1 / sqrt(c(s)) with c(s) = visits so far, starting at 1; then counts this visit.
+torch::Tensor InverseSqrtCounts(const torch::Tensor& obs, std::unordered_map<uint64_t, int64_t>& counts) {
+  const auto flat = obs.flatten(1).contiguous();
+  const int64_t N = flat.size(0), D = flat.size(1);
+  auto out = torch::empty({N});
+  for (int64_t i = 0; i < N; ++i) {
+    int64_t& c = counts.try_emplace(HashRow(flat.data_ptr<float>() + i * D, D), 1).first->second;
+    out[i] = 1.0 / std::sqrt(static_cast<double>(c));
+    ++c;
+  }
+  return out;
+}
+}  // namespace
+
+torch::Tensor CountBonus::Compute(const torch::Tensor& obs, const torch::Tensor&) {
+  return beta_ * InverseSqrtCounts(obs, counts_);
+}
+
+std::shared_ptr<InfoBotBonus> InfoBotBonus::FromCheckpoint(const std::string& path, const NetworkShape& shape,
+                                                           double beta) {
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(path);
+  } catch (const c10::Error&) {
+    throw RuntimeError("encoder checkpoint " + path + " is missing, corrupt or not an infobot checkpoint");
+  }
+  c10::IValue meta_value;
+  if (!archive.try_read("metadata", meta_value) || !meta_value.isString())
+    throw RuntimeError("encoder checkpoint " + path + " has no infobot metadata");
+  const Json meta = Json::parse(meta_value.toStringRef());
+  const NetworkOptions options = NetworkOptions::FromJson(meta["network"], "/checkpoint/network");
+  if (options.bottleneck != "kl") throw RuntimeError("encoder checkpoint " + path + " has no bottleneck to transfer");
+  if (meta["shape"] != shape.ToJson())
+    throw RuntimeError("encoder checkpoint " + path + " was trained on observations/goals " + meta["shape"].dump() +
+                       "; this task has " + shape.ToJson().dump());
+  Policy frozen(shape, options);
+  torch::serialize::InputArchive net;
+  archive.read("policy", net);
+  frozen->load(net);
+  frozen->eval();
+  for (auto& p : frozen->parameters()) p.set_requires_grad(false);
+  return std::make_shared<InfoBotBonus>(frozen, beta);
+}
+
+torch::Tensor InfoBotBonus::Compute(const torch::Tensor& obs, const torch::Tensor& goal) {
+  torch::NoGradGuard no_grad;
+  torch::Tensor hidden;
+  if (frozen_->recurrent()) hidden = torch::zeros({obs.size(0), frozen_->hidden_size()});
+  const auto out = frozen_->forward(obs, goal, hidden, torch::Tensor());
+  return beta_ * out.kl * InverseSqrtCounts(obs, counts_);
+}
+
+}  // namespace infobot::agents
