@@ -8,6 +8,7 @@ add_library(infobot_agents STATIC
   a2c.cpp
   ppo.cpp
   reinforce.cpp
+  threads.cpp
 )
 target_link_libraries(infobot_agents PUBLIC infobot_scenarios ${TORCH_LIBRARIES})
 target_include_directories(infobot_agents SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})

@@ -36,7 +36,7 @@ UpdateStats A2C::Update() {
       torch::NoGradGuard no_grad;
       const auto e = Noise(N);
       auto out = policy_->forward(obs_, goal_, hidden_, e);
-      out.dist.Sample(gen_, &d, &c);
+      Sample(out, &d, &c);
       kl = out.kl;
       next_hidden = out.hidden;
       eps.push_back(e);

@@ -17,9 +17,18 @@ BottleneckImpl::BottleneckImpl(const BottleneckOptions& options) : options_(opti
   INFOBOT_CHECK(options_.goal_dim >= 0);
   INFOBOT_CHECK(options_.z_dim > 0);
   INFOBOT_CHECK(options_.prior == "normal" || options_.prior == "learned");
-  encoder_ = register_module("encoder", torch::nn::Linear(options_.state_dim + options_.goal_dim, 2 * options_.z_dim));
-  if (options_.prior == "learned")
-    prior_ = register_module("prior", torch::nn::Linear(options_.state_dim, 2 * options_.z_dim));
+  auto net = [&](int in) {
+    torch::nn::Sequential s;
+    for (int h : options_.hidden) {
+      s->push_back(torch::nn::Linear(in, h));
+      s->push_back(torch::nn::Tanh());
+      in = h;
+    }
+    s->push_back(torch::nn::Linear(in, 2 * options_.z_dim));
+    return s;
+  };
+  encoder_ = register_module("encoder", net(options_.state_dim + options_.goal_dim));
+  if (options_.prior == "learned") prior_ = register_module("prior", net(options_.state_dim));
 }
 
 BottleneckOutput BottleneckImpl::forward(const torch::Tensor& h, const torch::Tensor& g, const torch::Tensor& eps) {

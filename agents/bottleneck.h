@@ -10,6 +10,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "agents/pch.h"
 
@@ -20,6 +21,10 @@ struct BottleneckOptions {
   int goal_dim = 0;             // size of g
   int z_dim = 16;               // latent size
   std::string prior = "normal"; // "normal": q = N(0, I); "learned": q(z|s) from h(s) alone
+  // Hidden layers of the encoder (tanh) before its output layer. The paper's encoder is one linear
+  // layer over learned features; over raw [h(s), g] a linear encoder adds W_g g to mu at every
+  // state alike, so its KL cannot single out decision states. One hidden layer is the default.
+  std::vector<int> hidden{64};
   double min_logvar = -10.0;    // log-variances are clamped to [min_logvar, max_logvar]
   double max_logvar = 4.0;
 };
@@ -45,13 +50,13 @@ class BottleneckImpl : public torch::nn::Module {
   BottleneckOutput forward(const torch::Tensor& h, const torch::Tensor& g, const torch::Tensor& eps);
   const BottleneckOptions& options() const { return options_; }
   // The encoder's parameters alone (what a transfer run loads and freezes).
-  torch::nn::Linear encoder() const { return encoder_; }
-  torch::nn::Linear prior_net() const { return prior_; }
+  torch::nn::Sequential encoder() const { return encoder_; }
+  torch::nn::Sequential prior_net() const { return prior_; }
 
  private:
   BottleneckOptions options_;
-  torch::nn::Linear encoder_{nullptr};
-  torch::nn::Linear prior_{nullptr};  // learned prior only
+  torch::nn::Sequential encoder_{nullptr};
+  torch::nn::Sequential prior_{nullptr};  // learned prior only
 };
 TORCH_MODULE(Bottleneck);
 

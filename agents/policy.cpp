@@ -29,7 +29,7 @@ std::vector<int> ReadSizes(const Json* v, const std::string& path, std::vector<i
 
 Json NetworkOptions::ToJson() const {
   return Json{{"body", body},     {"feature_dim", feature_dim}, {"actor_hidden", actor_hidden},
-              {"critic_hidden", critic_hidden}, {"bottleneck", bottleneck}, {"z_dim", z_dim},
+              {"critic_hidden", critic_hidden}, {"bottleneck", bottleneck}, {"z_dim", z_dim}, {"encoder_hidden", encoder_hidden},
               {"prior", prior},   {"init_log_std", init_log_std}};
 }
 
@@ -42,6 +42,12 @@ NetworkOptions NetworkOptions::FromJson(const Json& j, const std::string& path) 
   o.critic_hidden = ReadSizes(r.Optional("critic_hidden"), r.PathOf("critic_hidden"), o.critic_hidden);
   o.bottleneck = r.Choice("bottleneck", o.bottleneck, {"kl", "none"});
   o.z_dim = static_cast<int>(r.Int("z_dim", o.z_dim, 1, 1024));
+  if (const Json* eh = r.Optional("encoder_hidden")) {
+    if (!eh->is_array()) throw ConfigError(r.PathOf("encoder_hidden"), "expected a list of layer sizes ([] for linear), got " + DescribeValue(*eh));
+    o.encoder_hidden.clear();
+    for (size_t i = 0; i < eh->size(); ++i)
+      o.encoder_hidden.push_back(static_cast<int>(ReadInt((*eh)[i], JoinPath(r.PathOf("encoder_hidden"), i), 1, 4096)));
+  }
   o.prior = r.Choice("prior", o.prior, {"normal", "learned"});
   o.init_log_std = r.Float("init_log_std", o.init_log_std, -5.0, 2.0);
   r.Finish();
@@ -83,6 +89,7 @@ PolicyImpl::PolicyImpl(const NetworkShape& shape, const NetworkOptions& options)
     bo.goal_dim = shape_.goal_dim;
     bo.z_dim = options_.z_dim;
     bo.prior = options_.prior;
+    bo.hidden = options_.encoder_hidden;
     bottleneck_ = register_module("bottleneck", Bottleneck(bo));
     actor_in = state_dim_ + options_.z_dim;
   }

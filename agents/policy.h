@@ -28,6 +28,7 @@ struct NetworkOptions {
   std::vector<int> critic_hidden{128, 128, 128};  // the paper's critic
   std::string bottleneck = "kl";              // "kl" | "none"
   int z_dim = 16;
+  std::vector<int> encoder_hidden{64};        // see BottleneckOptions::hidden
   std::string prior = "normal";               // "normal" | "learned"
   double init_log_std = 0.0;                  // Gaussian head
 

@@ -45,7 +45,7 @@ UpdateStats PPO::Update() {
       torch::NoGradGuard no_grad;
       const auto e = Noise(N);
       auto out = policy_->forward(obs_, goal_, hidden_, e);
-      out.dist.Sample(gen_, &d, &c);
+      Sample(out, &d, &c);
       logps.push_back(out.dist.LogProb(d, c));
       values.push_back(out.value);
       kl = out.kl;

@@ -132,6 +132,12 @@ void Trainer::Step(torch::Tensor loss) {
   optimizer_->step();
 }
 
+void Trainer::Sample(const PolicyOutput& out, torch::Tensor* discrete, torch::Tensor* continuous) {
+  for (const auto& lp : out.dist.log_probs()) CheckFinite(lp, "the policy's action probabilities");
+  out.dist.Sample(gen_, discrete, continuous);
+  if (continuous->defined()) CheckFinite(*continuous, "the policy's continuous action");
+}
+
 torch::Tensor Trainer::Noise(int64_t rows) {
   if (!policy_->has_bottleneck()) return torch::Tensor();
   return at::normal(0.0, 1.0, {rows, policy_->z_dim()}, gen_);
@@ -191,7 +197,9 @@ void Trainer::SaveCheckpoint(const std::string& path) const {
     flat.push_back(static_cast<float>(e.length));
     flat.insert(flat.end(), e.metrics.begin(), e.metrics.end());
   }
-  archive.write("episodes", torch::tensor(flat.empty() ? std::vector<float>{} : flat, torch::kFloat32));
+  auto episodes = torch::zeros({static_cast<int64_t>(flat.size())}, torch::kFloat32);
+  if (!flat.empty()) std::memcpy(episodes.data_ptr<float>(), flat.data(), sizeof(float) * flat.size());
+  archive.write("episodes", episodes);
 
   const std::string tmp = path + ".tmp";
   try {
@@ -234,20 +242,25 @@ void Trainer::LoadCheckpoint(const std::string& path) {
     policy_->load(net);
     archive.read("optimizer", opt);
     optimizer_->load(opt);
-    torch::Tensor t;
-    archive.read("generator", t);
-    gen_.set_state(t);
-    archive.read("env_state", t);
-    std::vector<uint8_t> bytes(t.data_ptr<uint8_t>(), t.data_ptr<uint8_t>() + t.numel());
+    // InputArchive::read into a defined tensor calls set_(), which needs the same dtype: read
+    // every entry into a fresh tensor.
+    auto fresh = [&](const char* key) {
+      torch::Tensor x;
+      archive.read(key, x);
+      return x;
+    };
+    gen_.set_state(fresh("generator"));
+    const auto env_state = fresh("env_state");
+    std::vector<uint8_t> bytes(env_state.data_ptr<uint8_t>(), env_state.data_ptr<uint8_t>() + env_state.numel());
     env_.LoadState(bytes);
-    archive.read("counters", t);
-    env_steps_ = t[0].item<int64_t>();
-    updates_ = t[1].item<int64_t>();
-    episodes_ = t[2].item<int64_t>();
-    archive.read("obs", obs_);
-    archive.read("goal", goal_);
-    if (hidden_.defined()) archive.read("hidden", hidden_);
-    archive.read("episodes", t);
+    const auto counters = fresh("counters");
+    env_steps_ = counters[0].item<int64_t>();
+    updates_ = counters[1].item<int64_t>();
+    episodes_ = counters[2].item<int64_t>();
+    obs_ = fresh("obs");
+    goal_ = fresh("goal");
+    if (hidden_.defined()) hidden_ = fresh("hidden");
+    const auto t = fresh("episodes");
     episode_log_.clear();
     const size_t M = env_.info().metric_names.size();
     const float* p = t.data_ptr<float>();

@@ -113,7 +113,9 @@ class Trainer {
   void CheckFinite(const torch::Tensor& value, const char* term) const;
   // Clips gradients, checks them, steps the optimiser.
   void Step(torch::Tensor loss);
-  torch::Tensor Noise(int64_t rows);  // bottleneck noise [rows, z] (undefined without a bottleneck)
+  torch::Tensor Noise(int64_t rows);
+  // Samples actions after checking the distribution is finite (a NaN policy names itself).
+  void Sample(const PolicyOutput& out, torch::Tensor* discrete, torch::Tensor* continuous);  // bottleneck noise [rows, z] (undefined without a bottleneck)
   UpdateStats Finish(UpdateStats s);  // fills counters and episode-window means
   Json Metadata() const;
 

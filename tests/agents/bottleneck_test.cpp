@@ -44,12 +44,15 @@ TEST_CASE("bottleneck: KL is zero when the encoder ignores the goal and matches 
   o.goal_dim = 2;
   o.z_dim = 2;
   o.prior = "learned";
+  o.hidden = {};  // linear encoder and prior, so their weights can be matched by hand
   Bottleneck b(o);
   torch::NoGradGuard no_grad;
   // Encoder weights on g set to zero, and the state part equal to the prior's: p(z|s,g) = q(z|s).
-  b->encoder()->weight.slice(1, 3, 5).zero_();
-  b->encoder()->weight.slice(1, 0, 3).copy_(b->prior_net()->weight);
-  b->encoder()->bias.copy_(b->prior_net()->bias);
+  auto enc = b->encoder()->ptr<torch::nn::LinearImpl>(0);
+  auto pri = b->prior_net()->ptr<torch::nn::LinearImpl>(0);
+  enc->weight.slice(1, 3, 5).zero_();
+  enc->weight.slice(1, 0, 3).copy_(pri->weight);
+  enc->bias.copy_(pri->bias);
   const auto out = b->forward(torch::randn({6, 3}), torch::randn({6, 2}), torch::Tensor());
   CHECK(out.kl.abs().max().item<float>() < 1e-5);
 }

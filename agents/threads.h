@@ -1,0 +1,7 @@
+// agents/threads.h — one intra-op thread per run, for LibTorch and for OpenBLAS (whose own pool
+// ignores LibTorch's setting and would otherwise fight parallel runs over the cores).
+#pragma once
+
+namespace infobot::agents {
+void PinThreads();
+}  // namespace infobot::agents

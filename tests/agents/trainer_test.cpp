@@ -1,0 +1,187 @@
+// tests/agents/trainer_test.cpp — determinism, checkpoints, the NaN guard, beta, the learned prior,
+// and the exploration bonuses.
+#include "agents/trainer.h"
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <fstream>
+
+#include "agents/a2c.h"
+#include "agents/ppo.h"
+#include "tests/agents/learning_util.h"
+
+using namespace infobot;
+using namespace infobot::agents;
+
+namespace {
+struct Setup {
+  explicit Setup(uint64_t seed, int envs = 8) : s(scenarios::MakeScenario("gridworld/tmaze")), env(s, envs, seed) {
+    torch::manual_seed(seed);
+    policy = Policy(testing::ShapeOf(env), NetworkOptions{});
+    A2COptions o;
+    o.common.seed = seed;
+    a2c = std::make_unique<A2C>(env, policy, o);
+  }
+  scenarios::ScenarioPtr s;
+  scenarios::VectorEnv env;
+  Policy policy{nullptr};
+  std::unique_ptr<A2C> a2c;
+};
+std::vector<double> Losses(Trainer& t, int updates) {
+  std::vector<double> out;
+  for (int u = 0; u < updates; ++u) {
+    const auto st = t.Update();
+    out.insert(out.end(), {st.policy_loss, st.value_loss, st.entropy, st.kl});
+  }
+  return out;
+}
+std::string Tmp(const std::string& name) { return "trainer_test_" + name; }
+}  // namespace
+
+TEST_CASE("same seed and one thread give the same losses bit for bit", "[trainer]") {
+  Setup a(5), b(5), c(6);
+  const auto la = Losses(*a.a2c, 30), lb = Losses(*b.a2c, 30), lc = Losses(*c.a2c, 30);
+  CHECK(la == lb);
+  CHECK(la != lc);
+}
+
+TEST_CASE("a checkpoint round trip reproduces the same next update", "[trainer][checkpoint]") {
+  const std::string path = Tmp("roundtrip.pt");
+  Setup a(7);
+  Losses(*a.a2c, 20);
+  a.a2c->SaveCheckpoint(path);
+  const auto next = Losses(*a.a2c, 3);
+  Setup b(99);  // another seed: everything must come from the checkpoint
+  b.a2c->LoadCheckpoint(path);
+  CHECK(b.a2c->env_steps() == 20 * 5 * 8);
+  CHECK(b.a2c->updates() == 20);
+  CHECK(Losses(*b.a2c, 3) == next);
+  std::remove(path.c_str());
+}
+
+TEST_CASE("corrupt, missing and mismatched checkpoints are rejected clearly", "[trainer][checkpoint]") {
+  Setup a(8);
+  const std::string bad = Tmp("corrupt.pt");
+  {
+    std::ofstream f(bad, std::ios::binary);
+    f << "this is not a checkpoint";
+  }
+  CHECK_THROWS_WITH(a.a2c->LoadCheckpoint(bad), Catch::Contains("corrupt or not an infobot checkpoint"));
+  CHECK_THROWS_WITH(a.a2c->LoadCheckpoint(Tmp("missing.pt")), Catch::Contains("does not exist"));
+  // A PPO trainer cannot load an A2C checkpoint.
+  const std::string good = Tmp("a2c.pt");
+  a.a2c->SaveCheckpoint(good);
+  scenarios::VectorEnv env(a.s, 8, 1);
+  PPOOptions po;
+  po.n_steps = 8;
+  po.minibatches = 2;
+  PPO ppo(env, Policy(testing::ShapeOf(env), NetworkOptions{}), po);
+  CHECK_THROWS_WITH(ppo.LoadCheckpoint(good), Catch::Contains("does not match this run: its algorithm is \"a2c\""));
+  // Truncated file: the first half of a real checkpoint.
+  std::ifstream in(good, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  {
+    std::ofstream f(bad, std::ios::binary);
+    f << bytes.substr(0, bytes.size() / 2);
+  }
+  CHECK_THROWS_AS(a.a2c->LoadCheckpoint(bad), RuntimeError);
+  std::remove(bad.c_str());
+  std::remove(good.c_str());
+}
+
+TEST_CASE("a NaN stops training with the term and the update named; the checkpoint stays good", "[trainer]") {
+  const std::string path = Tmp("nan.pt");
+  Setup a(9);
+  Losses(*a.a2c, 2);
+  a.a2c->SaveCheckpoint(path);
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : a.policy->parameters()) p.fill_(std::numeric_limits<float>::quiet_NaN());
+  }
+  CHECK_THROWS_WITH(a.a2c->Update(), Catch::Contains("is not finite (NaN or Inf) at update 3"));
+  Setup b(9);
+  b.a2c->LoadCheckpoint(path);
+  CHECK(b.a2c->updates() == 2);
+  CHECK_NOTHROW(b.a2c->Update());
+  std::remove(path.c_str());
+}
+
+TEST_CASE("beta controls the KL: beta = 0 lets it grow, a large beta keeps it small", "[trainer]") {
+  auto train = [](double beta) {
+    torch::manual_seed(10);
+    auto s = scenarios::MakeScenario("gridworld/tmaze");
+    scenarios::VectorEnv env(s, 16, 10);
+    Policy policy(testing::ShapeOf(env), NetworkOptions{});
+    A2COptions o;
+    o.common.seed = 10;
+    o.common.beta = beta;
+    A2C a2c(env, policy, o);
+    double kl = 0;
+    for (int u = 0; u < 400; ++u) kl = a2c.Update().kl;
+    return kl;
+  };
+  const double free_kl = train(0.0), costly_kl = train(1.0);
+  INFO("KL with beta 0: " << free_kl << ", with beta 1: " << costly_kl);
+  CHECK(free_kl > 5 * costly_kl);
+}
+
+TEST_CASE("the learned prior lowers the KL bound relative to N(0, I) on the same data", "[bottleneck]") {
+  torch::manual_seed(11);
+  BottleneckOptions o;
+  o.state_dim = 6;
+  o.goal_dim = 2;
+  o.z_dim = 4;
+  o.prior = "learned";
+  Bottleneck b(o);
+  const auto h = torch::randn({256, 6}), g = torch::randn({256, 2});
+  // Push the encoder's mean to depend strongly on the state, as a trained encoder's does.
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : b->encoder()->parameters()) p.mul_(3.0);
+  }
+  BottleneckOutput out;
+  {
+    torch::NoGradGuard no_grad;
+    out = b->forward(h, g, torch::Tensor());
+  }
+  const double kl_normal = (0.5 * (torch::exp(out.logvar) + out.mu * out.mu - 1.0 - out.logvar).sum(-1)).mean().item<double>();
+  torch::optim::Adam opt(b->prior_net()->parameters(), torch::optim::AdamOptions(1e-2));
+  for (int i = 0; i < 300; ++i) {
+    opt.zero_grad();
+    const auto kl = b->forward(h, g, torch::Tensor()).kl.mean();
+    kl.backward();
+    opt.step();
+  }
+  torch::NoGradGuard no_grad;
+  const double kl_learned = b->forward(h, g, torch::Tensor()).kl.mean().item<double>();
+  INFO("KL to N(0, I): " << kl_normal << ", to the learned prior: " << kl_learned);
+  CHECK(kl_learned < 0.7 * kl_normal);
+}
+
+TEST_CASE("count bonus: beta / sqrt(c), c starting at 1 and counting each visit", "[bonus]") {
+  CountBonus bonus(0.5);
+  const auto a = torch::tensor({{1.f, 0.f}}), b = torch::tensor({{0.f, 1.f}});
+  const auto g = torch::zeros({1, 0});
+  CHECK(bonus.Compute(a, g).item<float>() == Approx(0.5));
+  CHECK(bonus.Compute(a, g).item<float>() == Approx(0.5 / std::sqrt(2.0)));
+  CHECK(bonus.Compute(b, g).item<float>() == Approx(0.5));
+  CHECK(bonus.Compute(a, g).item<float>() == Approx(0.5 / std::sqrt(3.0)));
+}
+
+TEST_CASE("InfoBot bonus: a frozen encoder from a checkpoint, KL / sqrt(c)", "[bonus][checkpoint]") {
+  const std::string path = Tmp("encoder.pt");
+  Setup a(12);
+  Losses(*a.a2c, 5);
+  a.a2c->SaveCheckpoint(path);
+  auto bonus = InfoBotBonus::FromCheckpoint(path, testing::ShapeOf(a.env), 2.0);
+  agents::EnvTensors io(a.env);
+  const auto obs = io.Obs().slice(0, 0, 1), goal = io.Goal().slice(0, 0, 1);
+  torch::NoGradGuard no_grad;
+  const double kl = a.policy->forward(obs, goal, torch::Tensor(), torch::Tensor()).kl.item<double>();
+  CHECK(bonus->Compute(obs, goal).item<double>() == Approx(2.0 * kl));
+  CHECK(bonus->Compute(obs, goal).item<double>() == Approx(2.0 * kl / std::sqrt(2.0)));
+  NetworkShape other = testing::ShapeOf(a.env);
+  other.goal_dim = 3;
+  CHECK_THROWS_WITH(InfoBotBonus::FromCheckpoint(path, other, 1.0), Catch::Contains("was trained on observations/goals"));
+  std::remove(path.c_str());
+}
