@@ -23,15 +23,16 @@ double CellKL(Policy& policy, const gridworld::TMaze& t, int x, int y) {
 }
 
 double TrainAndMeasure(double beta, const std::string& prior, int updates, double* junction, double* corridor, double* success) {
-  torch::manual_seed(4);
+  const uint64_t seed = 4;
+  torch::manual_seed(seed);
   auto s = scenarios::MakeScenario("gridworld/tmaze", Json{{"corridor_length", 4}, {"arm_length", 2}});
   const auto& t = static_cast<const gridworld::TMaze&>(*s);
-  scenarios::VectorEnv env(s, 16, 4);
+  scenarios::VectorEnv env(s, 16, seed);
   NetworkOptions net;
   net.prior = prior;
   Policy policy(testing::ShapeOf(env), net);
   A2COptions o;
-  o.common.seed = 4;
+  o.common.seed = seed;
   o.common.beta = beta;
   A2C a2c(env, policy, o);
   for (int u = 0; u < updates; ++u) a2c.Update();
@@ -46,7 +47,7 @@ double TrainAndMeasure(double beta, const std::string& prior, int updates, doubl
 
 TEST_CASE("decision states: the KL at the junction is at least 3x the corridor's", "[decision][learning]") {
   double junction = 0, corridor = 0, success = 0;
-  const double ratio = TrainAndMeasure(0.05, "normal", 2000, &junction, &corridor, &success);
+  const double ratio = TrainAndMeasure(0.02, "normal", 3000, &junction, &corridor, &success);
   INFO("junction KL " << junction << ", corridor KL " << corridor << ", ratio " << ratio << ", success " << success);
   CHECK(success >= 0.95);
   CHECK(ratio >= 3.0);
