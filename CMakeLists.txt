@@ -55,6 +55,7 @@ add_subdirectory(scenarios)   # the scenario API (no LibTorch)
 add_subdirectory(gridworld)   # grid scenarios (no LibTorch)
 add_subdirectory(agents)      # LibTorch: bottleneck, policies, trainers
 add_subdirectory(scenarios/runner)  # experiment loader, runner, `infobot` CLI
+add_subdirectory(bench)       # benchmark executables
 
 if(INFOBOT_TESTS)
   enable_testing()

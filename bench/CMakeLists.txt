@@ -1,0 +1,6 @@
+# Benchmarks: separate executables, never timed tests. Their figures go into the README.
+add_executable(infobot_bench_train train_bench.cpp)
+target_link_libraries(infobot_bench_train PRIVATE infobot_agents)
+target_precompile_headers(infobot_bench_train REUSE_FROM infobot_agents)
+infobot_link_scenarios(infobot_bench_train)
+set_target_properties(infobot_bench_train PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

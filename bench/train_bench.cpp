@@ -1,0 +1,48 @@
+// bench/train_bench.cpp — end-to-end A2C throughput with the paper's network (actor 2x128, critic
+// 3x128, bottleneck z 16), 16 envs, 5-step rollouts, one LibTorch/OpenBLAS thread.
+// Prints env-steps/s, updates/s and the split of an update into environment, forward (rollout
+// inference, returns, loss) and backward + optimiser.
+//   build/infobot_bench_train [scenario] [updates]
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "agents/a2c.h"
+#include "agents/threads.h"
+#include "scenarios/vector_env.h"
+
+using namespace infobot;
+
+int main(int argc, char** argv) {
+  agents::PinThreads();
+  const std::string name = argc > 1 ? argv[1] : "gridworld/tmaze";
+  const int updates = argc > 2 ? std::atoi(argv[2]) : 2000;
+  try {
+    auto s = scenarios::MakeScenario(name);
+    scenarios::VectorEnv env(s, 16, 0);
+    torch::manual_seed(0);
+    agents::Policy policy(agents::EnvTensors(env).shape(), agents::NetworkOptions{});
+    agents::A2COptions o;
+    agents::A2C a2c(env, policy, o);
+    for (int u = 0; u < 50; ++u) a2c.Update();  // warm-up
+    double env_s = 0, fwd_s = 0, bwd_s = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    const int64_t steps0 = a2c.env_steps();
+    for (int u = 0; u < updates; ++u) {
+      const auto st = a2c.Update();
+      env_s += st.seconds_env;
+      fwd_s += st.seconds_forward;
+      bwd_s += st.seconds_backward;
+    }
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double steps = static_cast<double>(a2c.env_steps() - steps0);
+    std::printf("a2c %s: 16 envs x 5 steps, %d updates in %.2f s\n", name.c_str(), updates, total);
+    std::printf("  %.0f env-steps/s, %.1f updates/s\n", steps / total, updates / total);
+    std::printf("  split: env %.1f%%, forward %.1f%%, backward+optimiser %.1f%%, other %.1f%%\n", 100 * env_s / total,
+                100 * fwd_s / total, 100 * bwd_s / total, 100 * (total - env_s - fwd_s - bwd_s) / total);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "infobot_bench_train: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
