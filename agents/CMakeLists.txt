@@ -9,6 +9,7 @@ add_library(infobot_agents STATIC
   ppo.cpp
   reinforce.cpp
   threads.cpp
+  goal_provider.cpp
 )
 target_link_libraries(infobot_agents PUBLIC infobot_scenarios ${TORCH_LIBRARIES})
 target_include_directories(infobot_agents SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})

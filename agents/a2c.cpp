@@ -21,6 +21,7 @@ A2C::A2C(scenarios::VectorEnv& env, Policy policy, const A2COptions& options)
 UpdateStats A2C::Update() {
   using Clock = std::chrono::steady_clock;
   UpdateStats stats;
+  BeginUpdate();
   const int T = options_.n_steps;
   const int64_t N = io_.rows();
   const double gamma = common_.gamma, beta = common_.beta;
@@ -66,14 +67,15 @@ UpdateStats A2C::Update() {
     }
     if (truncated.any().item<bool>()) {  // bootstrap a time-limit end from its final observation
       torch::NoGradGuard no_grad;
-      r = r + gamma * truncated * policy_->Value(io_.FinalObs(), io_.FinalGoal(), hidden_);
+      r = r + gamma * truncated * policy_->Value(io_.FinalObs(), CurrentFinalGoal(), hidden_);
     }
     rewards.push_back(r - beta * kl);  // the modified reward r - beta * KL
     dones.push_back(done);
     last_done = done;
     if (next_hidden.defined()) hidden_ = next_hidden * (1.0 - done).unsqueeze(1);
     obs_ = io_.Obs();
-    goal_ = io_.Goal();
+    if (goal_provider_) goal_provider_->Add(obs_);
+    goal_ = CurrentGoal();
     env_steps_ += env_.num_envs();
     stats.seconds_forward += Since(t0);
   }

@@ -30,6 +30,7 @@ PPO::PPO(scenarios::VectorEnv& env, Policy policy, const PPOOptions& options)
 UpdateStats PPO::Update() {
   using Clock = std::chrono::steady_clock;
   UpdateStats stats;
+  BeginUpdate();
   const int T = options_.n_steps;
   const int64_t N = io_.rows();
   const double gamma = common_.gamma, lambda = options_.gae_lambda, beta = common_.beta;
@@ -76,14 +77,15 @@ UpdateStats PPO::Update() {
     }
     if (truncated.any().item<bool>()) {
       torch::NoGradGuard no_grad;
-      r = r + gamma * truncated * policy_->Value(io_.FinalObs(), io_.FinalGoal(), hidden_);
+      r = r + gamma * truncated * policy_->Value(io_.FinalObs(), CurrentFinalGoal(), hidden_);
     }
     rewards.push_back(r - beta * kl);
     dones.push_back(done);
     last_done = done;
     if (next_hidden.defined()) hidden_ = next_hidden * (1.0 - done).unsqueeze(1);
     obs_ = io_.Obs();
-    goal_ = io_.Goal();
+    if (goal_provider_) goal_provider_->Add(obs_);
+    goal_ = CurrentGoal();
     env_steps_ += env_.num_envs();
     stats.seconds_forward += Since(t0);
   }

@@ -20,6 +20,7 @@ Reinforce::Reinforce(scenarios::VectorEnv& env, Policy policy, const ReinforceOp
 UpdateStats Reinforce::Update() {
   using Clock = std::chrono::steady_clock;
   UpdateStats stats;
+  BeginUpdate();
   const int64_t N = io_.rows();
   const double gamma = common_.gamma, beta = common_.beta;
   const int limit = env_.info().max_episode_steps;
@@ -28,7 +29,7 @@ UpdateStats Reinforce::Update() {
   auto t0 = Clock::now();
   env_.Reset();
   obs_ = io_.Obs();
-  goal_ = io_.Goal();
+  goal_ = CurrentGoal();
   if (hidden_.defined()) hidden_.zero_();
   stats.seconds_env += Since(t0);
   const torch::Tensor h0 = hidden_.defined() ? hidden_.clone() : torch::Tensor();
@@ -66,7 +67,8 @@ UpdateStats Reinforce::Update() {
     live = live * (1.0 - done);
     if (next_hidden.defined()) hidden_ = next_hidden;  // no reset needed: later steps are masked
     obs_ = io_.Obs();
-    goal_ = io_.Goal();
+    if (goal_provider_) goal_provider_->Add(obs_);
+    goal_ = CurrentGoal();
   }
   const int T = static_cast<int>(rewards.size());
 

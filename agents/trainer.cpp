@@ -113,6 +113,35 @@ Trainer::Trainer(scenarios::VectorEnv& env, Policy policy, const CommonOptions& 
   if (policy_->recurrent()) hidden_ = torch::zeros({io_.rows(), policy_->hidden_size()});
 }
 
+void Trainer::SetGoalProvider(std::shared_ptr<ValueBufferGoal> provider, int refresh_every) {
+  INFOBOT_CHECK(refresh_every >= 1);
+  goal_provider_ = std::move(provider);
+  goal_refresh_every_ = refresh_every;
+  goal_ = CurrentGoal();
+}
+
+torch::Tensor Trainer::CurrentGoal() {
+  if (!goal_provider_) return io_.Goal();
+  return goal_provider_->goal().unsqueeze(0).expand({io_.rows(), -1}).contiguous();
+}
+
+torch::Tensor Trainer::CurrentFinalGoal() { return goal_provider_ ? CurrentGoal() : io_.FinalGoal(); }
+
+void Trainer::BeginUpdate() {
+  if (!goal_provider_) return;
+  if (updates_ % goal_refresh_every_ == 0) {
+    goal_provider_->Refresh([this](const torch::Tensor& states) {
+      const auto g = goal_provider_->goal().unsqueeze(0).expand({states.size(0), -1});
+      torch::Tensor hidden;
+      if (policy_->recurrent()) hidden = torch::zeros({states.size(0), policy_->hidden_size()});
+      std::vector<int64_t> sizes{states.size(0)};
+      for (int d : io_.shape().obs_shape) sizes.push_back(d);
+      return policy_->Value(states.view(sizes), g, hidden);
+    });
+    goal_ = CurrentGoal();
+  }
+}
+
 void Trainer::CheckFinite(const torch::Tensor& value, const char* term) const {
   if (!torch::isfinite(value).all().item<bool>()) {
     std::ostringstream s;

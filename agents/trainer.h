@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "agents/pch.h"
+#include "agents/goal_provider.h"
 #include "agents/policy.h"
 #include "scenarios/vector_env.h"
 
@@ -97,6 +98,9 @@ class Trainer {
   virtual UpdateStats Update() = 0;
 
   void SetBonus(std::shared_ptr<Bonus> bonus) { bonus_ = std::move(bonus); }
+  // Replaces the scenario's goal channel by the value-buffer goal, re-selected every
+  // `refresh_every` updates from the states seen (the policy must use StateGoalShape()).
+  void SetGoalProvider(std::shared_ptr<ValueBufferGoal> provider, int refresh_every = 10);
   Policy policy() const { return policy_; }
   int64_t env_steps() const { return env_steps_; }
   int64_t updates() const { return updates_; }
@@ -118,6 +122,11 @@ class Trainer {
   void Sample(const PolicyOutput& out, torch::Tensor* discrete, torch::Tensor* continuous);  // bottleneck noise [rows, z] (undefined without a bottleneck)
   UpdateStats Finish(UpdateStats s);  // fills counters and episode-window means
   Json Metadata() const;
+  // The goal rows for the current observation: the scenario's, or the provider's goal repeated.
+  torch::Tensor CurrentGoal();
+  torch::Tensor CurrentFinalGoal();
+  // Adds the current observations to the provider's buffer and refreshes it on schedule.
+  void BeginUpdate();
 
   scenarios::VectorEnv& env_;
   EnvTensors io_;
@@ -126,6 +135,8 @@ class Trainer {
   std::unique_ptr<torch::optim::Optimizer> optimizer_;
   at::Generator gen_;
   std::shared_ptr<Bonus> bonus_;
+  std::shared_ptr<ValueBufferGoal> goal_provider_;
+  int goal_refresh_every_ = 10;
   torch::Tensor obs_, goal_, hidden_;  // the current observation and recurrent state
   int64_t env_steps_ = 0, updates_ = 0, episodes_ = 0;
   std::deque<EpisodeRecord> episode_log_;

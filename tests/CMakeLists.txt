@@ -29,6 +29,7 @@ add_executable(infobot_agents_tests
   agents/reinforce_test.cpp
   agents/decision_state_test.cpp
   agents/trainer_test.cpp
+  agents/goal_provider_test.cpp
 )
 target_link_libraries(infobot_agents_tests PRIVATE infobot_agents infobot_flags Catch2::Catch2)
 target_precompile_headers(infobot_agents_tests REUSE_FROM infobot_agents)
