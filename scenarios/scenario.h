@@ -28,6 +28,10 @@
 #include "scenarios/rng.h"
 #include "scenarios/space.h"
 
+namespace infobot::render {
+class Canvas;
+}
+
 namespace infobot::scenarios {
 
 // Views into one instance's rows of the batch buffers. Per-agent data is laid out agent after agent
@@ -115,6 +119,12 @@ class Env {
   // into an instance of the same scenario continues the exact same trajectory.
   virtual void SaveState(StateWriter& w) const = 0;
   virtual void LoadState(StateReader& r) = 0;
+  // Draws the current state for `infobot render` (render/canvas.h); false when the scenario has no
+  // renderer. Scenarios that draw link infobot_render.
+  virtual bool Render(render::Canvas& canvas) const {
+    (void)canvas;
+    return false;
+  }
 
  protected:
   explicit Env(uint64_t seed) : rng_(seed) {}

@@ -15,6 +15,9 @@ add_executable(infobot_core_tests
   scenarios/conformance_test.cpp
   scenarios/experiment_test.cpp
   gridworld/tmaze_test.cpp
+  particles/world_test.cpp
+  particles/reference_test.cpp
+  particles/mordatch_test.cpp
 )
 target_link_libraries(infobot_core_tests PRIVATE infobot_catch_main infobot_runner infobot_flags Catch2::Catch2)
 infobot_link_scenarios(infobot_core_tests)

@@ -2,7 +2,7 @@
 
 # Scenario libraries register their scenarios from static initialisers; link them whole so the
 # linker keeps those objects even though nothing references them by name.
-set(INFOBOT_SCENARIO_LIBS infobot_gridworld CACHE INTERNAL "")
+set(INFOBOT_SCENARIO_LIBS infobot_gridworld infobot_particles CACHE INTERNAL "")
 function(infobot_link_scenarios target)
   foreach(lib ${INFOBOT_SCENARIO_LIBS})
     target_link_libraries(${target} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${lib}>")
