@@ -25,8 +25,10 @@
 //            1 / (1 - d)) cannot express the max_speed clamp, which is why we set velocities.
 //
 // Scale: MPE's entities have radius 0.05 in a [-1, 1] world, below Box2D's tuned range (0.1 to 10
-// length units), so Box2D sees the world multiplied by `box2d_scale` (default 5: agents of radius
-// 0.25 m in a 10 m arena; the terminal speed 2.0 moves 1 m per step, under b2_maxTranslation's 2 m).
+// length units), so Box2D sees the world multiplied by `box2d_scale` (default 4: agents of radius
+// 0.2 m in an 8 m arena; the terminal speed 2.0 moves 0.8 m per step, under b2_maxTranslation's
+// 2 m). A power of two, so converting between the two units is exact in float and a state saved
+// in world units restores Box2D's bodies bit for bit.
 //
 // Shapes: `size` is the radius of the shape's inscribed circle: a circle of radius s, a square of
 // side 2s, an equilateral triangle of circumradius 2s (pointing up). Soft contacts and MPE treat
@@ -63,7 +65,7 @@ struct WorldDef {
   float contact_margin = 1e-3f;  // kSoft
   Contacts contacts = Contacts::kBox2D;
   float walls = 0.f;             // half-extent of the boundary; 0: no walls
-  float box2d_scale = 5.f;       // Box2D length units per world unit
+  float box2d_scale = 4.f;       // Box2D length units per world unit (a power of two)
   int velocity_iterations = 8;   // Box2D solver iterations (its usual values)
   int position_iterations = 3;
 };

@@ -11,9 +11,11 @@ endfunction()
 
 add_library(infobot_runner STATIC
   experiment.cpp
+  random_policy.cpp
   random_run.cpp
+  render_run.cpp
 )
-target_link_libraries(infobot_runner PUBLIC infobot_scenarios)
+target_link_libraries(infobot_runner PUBLIC infobot_scenarios infobot_render)
 
 add_executable(infobot main.cpp)
 target_link_libraries(infobot PRIVATE infobot_runner CLI11::CLI11)

@@ -6,6 +6,7 @@
 #include <iomanip>
 
 #include "scenarios/rng.h"
+#include "scenarios/runner/random_policy.h"
 #include "scenarios/vector_env.h"
 
 namespace infobot::runner {
@@ -16,17 +17,7 @@ EpisodeStats RunRandom(const Experiment& e, uint64_t seed) {
   scenarios::VectorEnv env(e.scenario, e.num_envs, seed);
   const auto& info = env.info();
   // The policy's generator is separate from the environments' (index past every instance).
-  Rng rng(SeedFor(seed, 1u << 30));
-  std::vector<int32_t> nvec;
-  for (const auto& a : info.agents)
-    for (int32_t n : a.discrete_actions.nvec()) nvec.push_back(n);
-  std::vector<std::pair<float, float>> bounds;
-  for (const auto& a : info.agents)
-    for (int k = 0; k < a.continuous_actions.size(); ++k) {
-      const float lo = std::isfinite(a.continuous_actions.low()) ? a.continuous_actions.low() : -1.f;
-      const float hi = std::isfinite(a.continuous_actions.high()) ? a.continuous_actions.high() : 1.f;
-      bounds.emplace_back(lo, hi);
-    }
+  RandomPolicy policy(info, SeedFor(seed, 1u << 30));
 
   EpisodeStats s;
   s.seed = seed;
@@ -36,12 +27,7 @@ EpisodeStats RunRandom(const Experiment& e, uint64_t seed) {
   env.Reset();
   const int64_t iterations = e.env_steps / e.num_envs;
   for (int64_t it = 0; it < iterations; ++it) {
-    for (int i = 0; i < e.num_envs; ++i) {
-      int32_t* d = env.discrete_actions() + static_cast<size_t>(i) * nvec.size();
-      for (size_t k = 0; k < nvec.size(); ++k) d[k] = static_cast<int32_t>(rng.UniformInt(static_cast<uint32_t>(nvec[k])));
-      float* c = env.continuous_actions() + static_cast<size_t>(i) * bounds.size();
-      for (size_t k = 0; k < bounds.size(); ++k) c[k] = static_cast<float>(rng.Uniform(bounds[k].first, bounds[k].second));
-    }
+    policy.Act(env);
     env.Step();
     for (int i = 0; i < e.num_envs; ++i) {
       if (!env.episode_done()[i]) continue;

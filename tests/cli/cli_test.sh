@@ -37,5 +37,14 @@ check unknown-option 2 "error" -- "$bin" run "$tmp/bad.json" --bogus
 check help 0 "Usage" -- "$bin" run --help
 echo '{"name": "tiny", "scenario": {"name": "gridworld/tmaze"}, "budget": {"env_steps": 400, "num_envs": 4}, "seeds": 2}' >"$tmp/tiny.json"
 check run-random 0 "mean episode return over 2 seed" -- "$bin" run "$tmp/tiny.json"
+check render 0 "episode.gif (9 frames)" -- "$bin" render particles/mordatch --max-frames 9 --out "$tmp/r"
+if [ "$(head -c 6 "$tmp/r/episode.gif" 2>/dev/null)" != "GIF89a" ] || [ ! -s "$tmp/r/frame_008.png" ]; then
+  echo "FAIL render-files: no GIF89a or no 9th frame"; fail=1; else echo "ok   render-files"; fi
+check render-no-overwrite 2 "already holds a render" -- "$bin" render particles/mordatch --out "$tmp/r"
+check render-force 0 "episode.gif" -- "$bin" render particles/reference --no-png --force --out "$tmp/r"
+check render-no-renderer 2 "has no renderer" -- "$bin" render gridworld/tmaze --out "$tmp/t"
+[ -e "$tmp/t/episode.gif" ] && { echo "FAIL render-no-renderer left a file"; fail=1; }
+check render-bad-param 2 "/scenario/params/num_agents: expected an integer in \[2, 6\]" -- "$bin" render particles/mordatch -p num_agents=9 --out "$tmp/b"
+check render-param-form 2 "expected name=value" -- "$bin" render particles/mordatch -p num_agents --out "$tmp/b"
 if [ $fail = 0 ]; then echo "cli: all passed"; fi
 exit $fail

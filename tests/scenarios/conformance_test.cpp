@@ -139,6 +139,33 @@ TEST_CASE("conformance: every registered scenario", "[conformance]") {
         }
       }
 
+      SECTION("a saved state continues the same trajectory in a fresh batch") {
+        VectorEnv a(s, 3, 8);
+        Rng policy(4);
+        a.Reset();
+        for (int t = 0; t < 37; ++t) {
+          for (int i = 0; i < 3; ++i) RandomActions(a, i, policy);
+          a.Step();
+        }
+        const std::vector<uint8_t> bytes = a.SaveState();
+        Rng policy_b = policy;
+        VectorEnv b(s, 3, 12345);  // another seed: everything must come from the saved state
+        b.Reset();
+        b.LoadState(bytes);
+        for (int t = 0; t < 200; ++t) {
+          for (int i = 0; i < 3; ++i) {
+            RandomActions(a, i, policy);
+            RandomActions(b, i, policy_b);
+          }
+          a.Step();
+          b.Step();
+          INFO("step " << t << " after the restore");
+          REQUIRE(std::memcmp(a.obs(), b.obs(), sizeof(float) * 3 * in.obs_size()) == 0);
+          REQUIRE(std::memcmp(a.goal(), b.goal(), sizeof(float) * 3 * in.goal_size()) == 0);
+          REQUIRE(std::memcmp(a.reward(), b.reward(), sizeof(float) * 3 * in.num_agents()) == 0);
+        }
+      }
+
       SECTION("stepping (auto-resets included) allocates nothing") {
         if (!testing::CountingAvailable()) {
           WARN("allocation counting is off in sanitizer builds");
