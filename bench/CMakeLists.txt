@@ -4,3 +4,9 @@ target_link_libraries(infobot_bench_train PRIVATE infobot_agents)
 target_precompile_headers(infobot_bench_train REUSE_FROM infobot_agents)
 infobot_link_scenarios(infobot_bench_train)
 set_target_properties(infobot_bench_train PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The particle world: no LibTorch. Reuses the tests' counting operator new to show zero allocations.
+add_executable(infobot_bench_particles particles_bench.cpp ${PROJECT_SOURCE_DIR}/tests/alloc_counter.cpp)
+target_link_libraries(infobot_bench_particles PRIVATE infobot_scenarios infobot_flags box2d::box2d)
+infobot_link_scenarios(infobot_bench_particles)
+set_target_properties(infobot_bench_particles PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -26,7 +26,9 @@ check() {  # check NAME EXPECTED_STATUS PATTERN -- command...
 
 check list 0 "gridworld/tmaze" -- "$bin" list
 check list-table 0 "corridor_length" -- "$bin" list
-check validate-preset 0 "ok" -- "$bin" validate "$src/scenarios/presets/tmaze_random.json"
+for preset in "$src"/scenarios/presets/*.json; do
+  check "validate-$(basename "$preset" .json)" 0 "ok" -- "$bin" validate "$preset"
+done
 echo '{"name": "x", "scenario": {"name": "gridworld/tmaze", "params": {"num_agents": "three"}}}' >"$tmp/bad.json"
 check validate-bad 2 "bad.json:/scenario/params/num_agents: unknown key" -- "$bin" validate "$tmp/bad.json"
 printf '{\n "name": "x",\n' >"$tmp/trunc.json"
