@@ -4,7 +4,7 @@ include(${Catch2_DIR}/Catch.cmake)
 add_library(infobot_catch_main OBJECT main.cpp)
 target_link_libraries(infobot_catch_main PUBLIC Catch2::Catch2 infobot_flags)
 # Catch2's own main trips GCC 12's -Wmaybe-uninitialized inside <regex> under ASan; it is not our code.
-target_compile_options(infobot_catch_main PRIVATE -Wno-error)
+target_compile_options(infobot_catch_main PRIVATE -Wno-error=maybe-uninitialized)
 
 # Environment and API tests: no LibTorch, quick to build.
 add_executable(infobot_core_tests
