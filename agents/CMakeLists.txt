@@ -1,5 +1,9 @@
 # LibTorch: the bottleneck layer, policy bodies, trainers. The precompiled header agents/pch.h is
 # built once here and reused by every other LibTorch target (REUSE_FROM).
+# The configuration structs and their JSON readers: no LibTorch (the experiment loader uses them).
+add_library(infobot_agent_options STATIC options.cpp)
+target_link_libraries(infobot_agent_options PUBLIC infobot_scenarios)
+
 add_library(infobot_agents STATIC
   bottleneck.cpp
   distributions.cpp
@@ -10,8 +14,9 @@ add_library(infobot_agents STATIC
   reinforce.cpp
   threads.cpp
   goal_provider.cpp
+  evaluate.cpp
 )
-target_link_libraries(infobot_agents PUBLIC infobot_scenarios ${TORCH_LIBRARIES})
+target_link_libraries(infobot_agents PUBLIC infobot_scenarios infobot_agent_options ${TORCH_LIBRARIES})
 target_include_directories(infobot_agents SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
 target_compile_options(infobot_agents PUBLIC ${TORCH_CXX_FLAGS})
 target_precompile_headers(infobot_agents PRIVATE pch.h)

@@ -7,13 +7,6 @@
 
 namespace infobot::agents {
 
-struct A2COptions {
-  CommonOptions common;
-  int n_steps = 5;
-  double rms_alpha = 0.99;
-  double rms_eps = 1e-5;
-};
-
 class A2C : public Trainer {
  public:
   A2C(scenarios::VectorEnv& env, Policy policy, const A2COptions& options);

@@ -17,42 +17,7 @@ torch::nn::Sequential Mlp(int in, const std::vector<int>& hidden) {
   return s;
 }
 
-std::vector<int> ReadSizes(const Json* v, const std::string& path, std::vector<int> fallback) {
-  if (!v) return fallback;
-  if (!v->is_array() || v->empty()) throw ConfigError(path, "expected a non-empty list of layer sizes, got " + DescribeValue(*v));
-  std::vector<int> out;
-  for (size_t i = 0; i < v->size(); ++i) out.push_back(static_cast<int>(ReadInt((*v)[i], JoinPath(path, i), 1, 4096)));
-  return out;
-}
-
 }  // namespace
-
-Json NetworkOptions::ToJson() const {
-  return Json{{"body", body},     {"feature_dim", feature_dim}, {"actor_hidden", actor_hidden},
-              {"critic_hidden", critic_hidden}, {"bottleneck", bottleneck}, {"z_dim", z_dim}, {"encoder_hidden", encoder_hidden},
-              {"prior", prior},   {"init_log_std", init_log_std}};
-}
-
-NetworkOptions NetworkOptions::FromJson(const Json& j, const std::string& path) {
-  NetworkOptions o;
-  ObjectReader r(j, path);
-  o.body = r.Choice("body", o.body, {"mlp", "cnn", "gru"});
-  o.feature_dim = static_cast<int>(r.Int("feature_dim", o.feature_dim, 1, 4096));
-  o.actor_hidden = ReadSizes(r.Optional("actor_hidden"), r.PathOf("actor_hidden"), o.actor_hidden);
-  o.critic_hidden = ReadSizes(r.Optional("critic_hidden"), r.PathOf("critic_hidden"), o.critic_hidden);
-  o.bottleneck = r.Choice("bottleneck", o.bottleneck, {"kl", "none"});
-  o.z_dim = static_cast<int>(r.Int("z_dim", o.z_dim, 1, 1024));
-  if (const Json* eh = r.Optional("encoder_hidden")) {
-    if (!eh->is_array()) throw ConfigError(r.PathOf("encoder_hidden"), "expected a list of layer sizes ([] for linear), got " + DescribeValue(*eh));
-    o.encoder_hidden.clear();
-    for (size_t i = 0; i < eh->size(); ++i)
-      o.encoder_hidden.push_back(static_cast<int>(ReadInt((*eh)[i], JoinPath(r.PathOf("encoder_hidden"), i), 1, 4096)));
-  }
-  o.prior = r.Choice("prior", o.prior, {"normal", "learned"});
-  o.init_log_std = r.Float("init_log_std", o.init_log_std, -5.0, 2.0);
-  r.Finish();
-  return o;
-}
 
 Json NetworkShape::ToJson() const {
   return Json{{"obs_shape", obs_shape}, {"goal_dim", goal_dim}, {"nvec", nvec}, {"box_dim", box_dim}};

@@ -16,25 +16,11 @@
 
 #include "agents/bottleneck.h"
 #include "agents/distributions.h"
+#include "agents/options.h"
 #include "agents/pch.h"
 #include "scenarios/json_reader.h"
 
 namespace infobot::agents {
-
-struct NetworkOptions {
-  std::string body = "mlp";                   // "mlp" | "cnn" | "gru"
-  int feature_dim = 128;                      // cnn / gru feature size
-  std::vector<int> actor_hidden{128, 128};    // the paper's actor
-  std::vector<int> critic_hidden{128, 128, 128};  // the paper's critic
-  std::string bottleneck = "kl";              // "kl" | "none"
-  int z_dim = 16;
-  std::vector<int> encoder_hidden{64};        // see BottleneckOptions::hidden
-  std::string prior = "normal";               // "normal" | "learned"
-  double init_log_std = 0.0;                  // Gaussian head
-
-  Json ToJson() const;
-  static NetworkOptions FromJson(const Json& j, const std::string& path);  // strict (ConfigError)
-};
 
 // What the network sees of one agent: the scenario's declared sizes.
 struct NetworkShape {

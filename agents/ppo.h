@@ -9,21 +9,6 @@
 
 namespace infobot::agents {
 
-struct PPOOptions {
-  CommonOptions common = [] {
-    CommonOptions c;
-    c.lr = 3e-4;
-    c.entropy_coef = 0.0;
-    return c;
-  }();
-  int n_steps = 2048;      // per env row
-  int epochs = 10;
-  int minibatches = 32;
-  double clip = 0.2;
-  double gae_lambda = 0.95;
-  double adam_eps = 1e-5;
-};
-
 class PPO : public Trainer {
  public:
   PPO(scenarios::VectorEnv& env, Policy policy, const PPOOptions& options);

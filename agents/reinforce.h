@@ -10,15 +10,6 @@
 
 namespace infobot::agents {
 
-struct ReinforceOptions {
-  CommonOptions common = [] {
-    CommonOptions c;
-    c.lr = 1e-3;
-    return c;
-  }();
-  bool value_baseline = true;
-};
-
 class Reinforce : public Trainer {
  public:
   Reinforce(scenarios::VectorEnv& env, Policy policy, const ReinforceOptions& options);

@@ -24,17 +24,6 @@
 
 namespace infobot::agents {
 
-struct CommonOptions {
-  uint64_t seed = 0;
-  double gamma = 0.99;
-  double beta = 0.01;          // KL weight (0: the paper's beta = 0 ablation)
-  double entropy_coef = 0.01;
-  double value_coef = 0.5;
-  double max_grad_norm = 0.5;
-  double lr = 7e-4;
-  int episode_window = 100;    // episodes averaged in the reported statistics
-};
-
 // Finished episodes, as the VectorEnv reports them.
 struct EpisodeRecord {
   float ret = 0;

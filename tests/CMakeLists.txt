@@ -14,6 +14,7 @@ add_executable(infobot_core_tests
   scenarios/vector_env_test.cpp
   scenarios/conformance_test.cpp
   scenarios/experiment_test.cpp
+  scenarios/report_test.cpp
   gridworld/tmaze_test.cpp
   particles/world_test.cpp
   particles/reference_test.cpp
@@ -44,3 +45,7 @@ catch_discover_tests(infobot_agents_tests TEST_PREFIX "agents:" PROPERTIES LABEL
 add_test(NAME cli:smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:infobot>
                                      ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli:smoke PROPERTIES LABELS "cli")
+# `infobot run` end to end: folders, report, resume after SIGKILL and SIGINT, eval, faults.
+add_test(NAME cli:run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_test.sh $<TARGET_FILE:infobot>
+                                   ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli:run PROPERTIES LABELS "cli" TIMEOUT 600)

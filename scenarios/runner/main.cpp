@@ -1,22 +1,41 @@
 // scenarios/runner/main.cpp — the `infobot` command line (CLI11).
 //
-//   infobot list                 every registered scenario with its parameter table
-//   infobot validate FILE        check an experiment file; prints the resolved config
-//   infobot run FILE [--seeds N] run the experiment
-//   infobot render TARGET [...]  PNG frames and a GIF of an episode (scenario name or JSON file)
+//   infobot list [--names]           every registered scenario with its parameter table
+//   infobot validate FILE            check an experiment file; print each variant's resolved config
+//   infobot run FILE [...]           run the experiment: variants x seeds, in parallel, with report
+//   infobot eval CHECKPOINT [...]    evaluate a trained checkpoint (on its scenario or another)
+//   infobot render TARGET [...]      PNG frames and a GIF of episodes (scenario name or JSON file)
+//   infobot report EXPERIMENT_DIR    the comparison table (Markdown, CSV) and learning curves
+//   infobot train RUN_DIR [--resume] one run (what `run` starts per job; usable by hand)
 //
-// Exit status: 0 success, 2 a config or usage error (one line on stderr naming the JSON path),
-// 1 a runtime fault.
+// Exit status: 0 success, 2 a config or usage error (one line on stderr naming the JSON path or
+// the option), 1 a runtime fault, 130 interrupted (Ctrl-C; resume with --resume).
+#include <signal.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <climits>
 #include <iostream>
+#include <thread>
 
 #include "scenarios/error.h"
 #include "scenarios/runner/experiment.h"
-#include "scenarios/runner/random_run.h"
+#include "scenarios/runner/launcher.h"
 #include "scenarios/runner/render_run.h"
+#include "scenarios/runner/report.h"
+#include "scenarios/runner/run_files.h"
+#include "scenarios/runner/train_run.h"
 #include "scenarios/scenario.h"
 
+#ifndef INFOBOT_SOURCE_DIR
+#define INFOBOT_SOURCE_DIR "."
+#endif
+
 namespace {
+
+std::atomic<bool> g_stop{false};
+void OnStop(int) { g_stop = true; }
 
 void ListScenarios(bool names_only) {
   const auto& reg = infobot::scenarios::Registry::Get();
@@ -28,6 +47,13 @@ void ListScenarios(bool names_only) {
     const auto* e = reg.Find(name);
     std::cout << name << " — " << e->doc << "\n" << e->params.Format("    ") << "\n";
   }
+}
+
+std::string SelfExe(const char* argv0) {
+  char buf[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n > 0) return std::string(buf, static_cast<size_t>(n));
+  return argv0;
 }
 
 }  // namespace
@@ -42,14 +68,39 @@ int main(int argc, char** argv) {
 
   auto* validate = app.add_subcommand("validate", "check an experiment file and print its resolved config");
   std::string validate_file;
+  std::vector<std::string> validate_set;
   validate->add_option("FILE", validate_file, "experiment JSON file")->required();
+  validate->add_option("--set", validate_set, "override path=value (e.g. agent.options.lr=0.001), repeatable");
 
-  auto* run = app.add_subcommand("run", "run an experiment file");
+  auto* run = app.add_subcommand("run", "run an experiment: every variant x seed, in parallel, then the report");
   std::string run_file;
-  int64_t seeds_override = 0;
+  infobot::runner::LaunchOptions lo;
   run->add_option("FILE", run_file, "experiment JSON file")->required();
-  run->add_option("--seeds", seeds_override, "run seeds 0..N-1 instead of the file's seeds")
+  run->add_option("--variant", lo.plan.variants, "run only this variant (repeatable)");
+  run->add_option("--seeds", lo.plan.seeds, "run seeds 0..N-1 instead of the file's seeds")
       ->check(CLI::Range(int64_t{1}, int64_t{1000}));
+  run->add_option("--jobs,-j", lo.jobs, "runs at a time (default: the number of cores)")->check(CLI::Range(1, 256));
+  run->add_flag("--resume", lo.resume, "skip complete runs, continue the others from their last checkpoint");
+  run->add_flag("--force", lo.force, "delete this experiment's existing run folders and start over");
+  run->add_option("--out", lo.out, "output folder (replaces the file's \"output\", default runs)");
+  run->add_option("--set", lo.plan.set, "override path=value (e.g. budget.env_steps=50000), repeatable");
+
+  auto* train = app.add_subcommand("train", "run one prepared run folder (what `run` starts for each job)");
+  std::string train_dir;
+  bool train_resume = false;
+  train->add_option("RUN_DIR", train_dir, "runs/<experiment>/<variant>/seed-<k> holding config.json")->required();
+  train->add_flag("--resume", train_resume, "continue from checkpoints/latest.pt when it exists");
+
+  auto* eval = app.add_subcommand("eval", "evaluate a checkpoint on its scenario or another");
+  std::string eval_ckpt, eval_scenario;
+  std::vector<std::string> eval_params;
+  int eval_episodes = 100;
+  bool eval_stochastic = false;
+  eval->add_option("CHECKPOINT", eval_ckpt, "runs/.../checkpoints/latest.pt")->required();
+  eval->add_option("--scenario", eval_scenario, "a scenario name or JSON file (default: the run's own scenario)");
+  eval->add_option("--param,-p", eval_params, "scenario parameter override name=value (repeatable)");
+  eval->add_option("--episodes", eval_episodes, "episodes")->check(CLI::Range(1, 1000000));
+  eval->add_flag("--stochastic", eval_stochastic, "sample actions (default: greedy, the bottleneck's mean)");
 
   auto* render = app.add_subcommand("render", "write PNG frames and an animated GIF of episodes (random policy)");
   std::string render_target;
@@ -71,6 +122,10 @@ int main(int argc, char** argv) {
   render->add_flag("--no-png", no_png, "write the GIF only");
   render->add_flag("--force", ro.force, "overwrite an earlier render in the output folder");
 
+  auto* report = app.add_subcommand("report", "write the comparison table (report.md, report.csv) and plots");
+  std::string report_dir;
+  report->add_option("EXPERIMENT_DIR", report_dir, "runs/<experiment>")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -82,22 +137,53 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  const std::string plot_script = std::string(INFOBOT_SOURCE_DIR) + "/scripts/plot";
   try {
     if (*list) {
       ListScenarios(names_only);
     } else if (*validate) {
-      const auto e = infobot::runner::LoadExperimentFile(validate_file);
-      std::cout << e.resolved.dump(2) << "\n";
-      std::cerr << validate_file << ": ok\n";
-    } else if (*run) {
-      auto e = infobot::runner::LoadExperimentFile(run_file);
-      if (seeds_override > 0) {
-        e.seeds.clear();
-        for (int64_t s = 0; s < seeds_override; ++s) e.seeds.push_back(static_cast<uint64_t>(s));
+      infobot::runner::PlanOptions po;
+      po.set = validate_set;
+      const auto plan = infobot::runner::LoadPlanFile(validate_file, po);
+      if (plan.variants.size() == 1) {
+        std::cout << plan.variants[0].resolved.dump(2) << "\n";
+      } else {
+        infobot::Json all = infobot::Json::object();
+        for (const auto& v : plan.variants) all[v.variant] = v.resolved;
+        std::cout << all.dump(2) << "\n";
       }
-      std::vector<infobot::runner::EpisodeStats> stats;
-      for (uint64_t seed : e.seeds) stats.push_back(infobot::runner::RunRandom(e, seed));
-      infobot::runner::PrintStats(e, stats, std::cout);
+      std::cerr << validate_file << ": ok (" << plan.variants.size() << " variant(s))\n";
+    } else if (*run) {
+      lo.self_exe = SelfExe(argv[0]);
+      lo.plot_script = plot_script;
+      return infobot::runner::LaunchExperiment(run_file, lo, std::cout);
+    } else if (*train) {
+      struct sigaction sa = {};
+      sa.sa_handler = OnStop;
+      sigemptyset(&sa.sa_mask);
+      sigaction(SIGINT, &sa, nullptr);
+      sigaction(SIGTERM, &sa, nullptr);
+      try {
+        return infobot::runner::TrainRun(train_dir, train_resume, &g_stop, std::cout);
+      } catch (const std::exception& e) {
+        // Leave the reason in the run's summary too (the launcher shows the log's last line).
+        std::cerr << "infobot: error: " << e.what() << "\n";
+        try {
+          infobot::runner::WriteFileAtomic(train_dir + "/summary.json",
+                                           infobot::Json{{"status", "failed"}, {"error", e.what()}}.dump(2) + "\n");
+        } catch (...) {
+        }
+        return dynamic_cast<const infobot::ConfigError*>(&e) ? 2 : 1;
+      }
+    } else if (*eval) {
+      infobot::runner::EvalCheckpoint(eval_ckpt, eval_scenario, eval_params, eval_episodes, !eval_stochastic, std::cout);
+    } else if (*report) {
+      const auto r = infobot::runner::WriteReport(report_dir);
+      std::cout << r.markdown << "\nwrote " << r.markdown_path << " and " << r.csv_path << "\n";
+      std::cout.flush();
+      const std::string cmd = "/usr/bin/python3 '" + plot_script + "' '" + report_dir + "'";
+      if (std::system(cmd.c_str()) != 0)
+        std::cerr << "infobot: plots skipped (scripts/plot needs Debian's python3-matplotlib: scripts/setup installs it)\n";
     } else if (*render) {
       const auto scenario = infobot::runner::ScenarioFromTarget(render_target, render_params);
       if (ro.out_dir.empty()) {

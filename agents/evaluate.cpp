@@ -1,0 +1,73 @@
+// agents/evaluate.cpp — see evaluate.h.
+#include "agents/evaluate.h"
+
+#include <algorithm>
+
+#include "agents/trainer.h"
+#include "scenarios/error.h"
+#include "scenarios/vector_env.h"
+
+namespace infobot::agents {
+
+EvalResult Evaluate(Policy policy, const scenarios::ScenarioPtr& scenario, const EvalOptions& o) {
+  INFOBOT_CHECK(o.episodes >= 1 && o.num_envs >= 1);
+  torch::NoGradGuard no_grad;
+  const int B = std::min(o.episodes, o.num_envs);
+  scenarios::VectorEnv env(scenario, B, o.seed, 1000000);
+  EnvTensors io(env);
+  if (io.shape().ToJson() != policy->shape().ToJson())
+    throw RuntimeError("cannot evaluate on " + scenario->info().name + ": its spaces " + io.shape().ToJson().dump() +
+                       " differ from the policy's " + policy->shape().ToJson().dump());
+  at::Generator gen = at::detail::createCPUGenerator(SeedFor(o.seed, 77));
+  const int rows = io.rows(), agents = env.info().num_agents();
+  const size_t M = env.info().metric_names.size();
+  env.Reset();
+  torch::Tensor hidden;
+  if (policy->recurrent()) hidden = torch::zeros({rows, policy->hidden_size()});
+  EvalResult r;
+  std::vector<double> metric_sum(M, 0.0);
+  double ret = 0, len = 0, kl_sum = 0;
+  int64_t kl_count = 0;
+  // Instance i contributes its first (episodes + i) / B episodes (as Stable-Baselines3's
+  // evaluate_policy): taking the first episodes to finish overall would favour short episodes.
+  std::vector<int> target(B), count(B, 0);
+  for (int i = 0; i < B; ++i) target[i] = (o.episodes + i) / B;
+  const int64_t max_steps = static_cast<int64_t>(env.info().max_episode_steps) * (o.episodes / B + 2) + 10;
+  for (int64_t t = 0; t < max_steps && r.episodes < o.episodes; ++t) {
+    torch::Tensor eps;
+    if (!o.greedy && policy->has_bottleneck())
+      eps = at::normal(0.0, 1.0, {rows, policy->z_dim()}, gen);
+    auto out = policy->forward(io.Obs(), io.Goal(), hidden, eps);
+    kl_sum += out.kl.sum().item<double>();
+    kl_count += rows;
+    torch::Tensor d, c;
+    if (o.greedy)
+      out.dist.Mode(&d, &c);
+    else
+      out.dist.Sample(gen, &d, &c);
+    io.WriteActions(d, c);
+    env.Step();
+    if (policy->recurrent()) {
+      hidden = out.hidden;
+      auto done = io.Done().unsqueeze(1);
+      hidden = hidden * (1 - done);
+    }
+    for (int i = 0; i < B && r.episodes < o.episodes; ++i) {
+      if (!env.episode_done()[i] || count[i] >= target[i]) continue;
+      ++count[i];
+      ret += env.episode_return()[i];
+      len += env.episode_length()[i];
+      for (size_t m = 0; m < M; ++m) metric_sum[m] += env.episode_metrics()[i * M + m];
+      ++r.episodes;
+    }
+  }
+  INFOBOT_CHECK(r.episodes == o.episodes);
+  (void)agents;
+  r.mean_return = ret / r.episodes;
+  r.mean_length = len / r.episodes;
+  r.mean_kl = kl_count > 0 ? kl_sum / static_cast<double>(kl_count) : 0.0;
+  for (size_t m = 0; m < M; ++m) r.metrics.emplace_back(env.info().metric_names[m], metric_sum[m] / r.episodes);
+  return r;
+}
+
+}  // namespace infobot::agents

@@ -1,0 +1,34 @@
+// agents/evaluate.h — evaluation of a policy on fresh episodes of a scenario: the training scenario,
+// a held-out split or a bigger world. Deterministic: the environments are seeded from `seed`
+// (instances 1,000,000 + i, never a training instance) and the greedy policy takes the mode action
+// with the bottleneck's mean; the stochastic one samples from its own generator seeded from `seed`.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "agents/policy.h"
+#include "scenarios/scenario.h"
+
+namespace infobot::agents {
+
+struct EvalOptions {
+  int episodes = 100;
+  int num_envs = 16;   // instances stepped together (at most `episodes`)
+  bool greedy = true;
+  uint64_t seed = 0;
+};
+
+struct EvalResult {
+  int episodes = 0;
+  double mean_return = 0, mean_length = 0;
+  double mean_kl = 0;  // bottleneck KL per agent-step over the evaluated episodes
+  std::vector<std::pair<std::string, double>> metrics;  // the scenario's episode metrics, means
+};
+
+// The policy's shape must match the scenario's (RuntimeError naming both otherwise).
+EvalResult Evaluate(Policy policy, const scenarios::ScenarioPtr& scenario, const EvalOptions& options);
+
+}  // namespace infobot::agents

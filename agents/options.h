@@ -1,0 +1,102 @@
+// agents/options.h — the learning core's configuration as plain data, with strict JSON readers.
+// No LibTorch here: the experiment loader validates an agent block without compiling a torch
+// header, and the trainers (a2c.h, ppo.h, reinforce.h) read these structs.
+//
+// JSON (the "agent" object of an experiment file; every key optional, unknown keys are errors):
+//   {"algorithm": "a2c" | "ppo" | "reinforce" | "random",
+//    "network": {NetworkOptions},                          see NetworkOptions below
+//    "options": {CommonOptions keys + the algorithm's}, the defaults are each algorithm's usual ones
+//    "bonus":   {"type": "none" | "count" | "infobot", "beta": 0.01, "checkpoint": "path.pt"}}
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scenarios/json_reader.h"
+
+namespace infobot::agents {
+
+struct NetworkOptions {
+  std::string body = "mlp";                   // "mlp" | "cnn" | "gru"
+  int feature_dim = 128;                      // cnn / gru feature size
+  std::vector<int> actor_hidden{128, 128};    // the paper's actor
+  std::vector<int> critic_hidden{128, 128, 128};  // the paper's critic
+  std::string bottleneck = "kl";              // "kl" | "none"
+  int z_dim = 16;
+  std::vector<int> encoder_hidden{64};        // see BottleneckOptions::hidden
+  std::string prior = "normal";               // "normal" | "learned"
+  double init_log_std = 0.0;                  // Gaussian head
+
+  Json ToJson() const;
+  static NetworkOptions FromJson(const Json& j, const std::string& path);  // strict (ConfigError)
+};
+
+struct CommonOptions {
+  uint64_t seed = 0;
+  double gamma = 0.99;
+  double beta = 0.01;          // KL weight (0: the paper's beta = 0 ablation)
+  double entropy_coef = 0.01;
+  double value_coef = 0.5;
+  double max_grad_norm = 0.5;
+  double lr = 7e-4;
+  int episode_window = 100;    // episodes averaged in the reported statistics
+};
+
+// A2C (pytorch-a2c-ppo-acktr's defaults): n-step 5, RMSProp lr 7e-4 (alpha 0.99, eps 1e-5).
+struct A2COptions {
+  CommonOptions common;
+  int n_steps = 5;
+  double rms_alpha = 0.99;
+  double rms_eps = 1e-5;
+};
+
+// PPO (clipped, GAE, Adam; the MuJoCo defaults of the PPO paper / Stable-Baselines3).
+struct PPOOptions {
+  CommonOptions common = [] {
+    CommonOptions c;
+    c.lr = 3e-4;
+    c.entropy_coef = 0.0;
+    return c;
+  }();
+  int n_steps = 2048;      // per env row
+  int epochs = 10;
+  int minibatches = 32;
+  double clip = 0.2;
+  double gae_lambda = 0.95;
+  double adam_eps = 1e-5;
+};
+
+// REINFORCE with the paper's update (complete episodes; Adam lr 1e-3).
+struct ReinforceOptions {
+  CommonOptions common = [] {
+    CommonOptions c;
+    c.lr = 1e-3;
+    return c;
+  }();
+  bool value_baseline = true;
+};
+
+struct BonusOptions {
+  std::string type = "none";  // "none" | "count" | "infobot"
+  double beta = 0.01;
+  std::string checkpoint;     // infobot: the training checkpoint whose encoder is frozen
+};
+
+// The "agent" block of an experiment file.
+struct AgentConfig {
+  std::string algorithm = "a2c";
+  NetworkOptions network;
+  A2COptions a2c;
+  PPOOptions ppo;
+  ReinforceOptions reinforce;
+  BonusOptions bonus;
+
+  const CommonOptions& common() const;
+  // The resolved block: every default filled in, only the chosen algorithm's options.
+  Json ToJson() const;
+  // `path` is the block's JSON pointer ("/agent"). The seed is not read here (the run's seed is).
+  static AgentConfig FromJson(const Json& j, const std::string& path);
+};
+
+}  // namespace infobot::agents

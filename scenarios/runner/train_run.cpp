@@ -1,0 +1,311 @@
+// scenarios/runner/train_run.cpp — see train_run.h.
+#include "scenarios/runner/train_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <filesystem>
+
+#include "agents/a2c.h"
+#include "agents/evaluate.h"
+#include "agents/ppo.h"
+#include "agents/reinforce.h"
+#include "agents/threads.h"
+#include "scenarios/error.h"
+#include "scenarios/runner/experiment.h"
+#include "scenarios/runner/random_policy.h"
+#include "scenarios/runner/render_run.h"
+#include "scenarios/runner/run_files.h"
+#include "scenarios/vector_env.h"
+
+namespace infobot::runner {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+bool Crossed(int64_t before, int64_t now, int64_t every) { return every > 0 && now / every > before / every; }
+
+std::vector<std::string> Columns(const Experiment& e) {
+  std::vector<std::string> c = {"step", "update", "wall_seconds", "sps", "episodes", "return", "length"};
+  for (const auto& m : e.scenario->info().metric_names) c.push_back(m);
+  const bool learner = e.agent.algorithm != "random";
+  if (learner)
+    for (const char* m : {"policy_loss", "value_loss", "entropy", "kl", "bonus"}) c.push_back(m);
+  for (const auto& es : e.eval_scenarios) {
+    const std::string p = "eval/" + es.label + "/";
+    c.push_back(p + "return");
+    c.push_back(p + "length");
+    if (learner) c.push_back(p + "kl");
+    for (const auto& m : es.scenario->info().metric_names) c.push_back(p + m);
+  }
+  return c;
+}
+
+std::unique_ptr<agents::Trainer> MakeTrainer(const Experiment& e, uint64_t seed, scenarios::VectorEnv& env) {
+  agents::EnvTensors io(env);
+  torch::manual_seed(seed);
+  agents::Policy policy(io.shape(), e.agent.network);
+  std::unique_ptr<agents::Trainer> t;
+  if (e.agent.algorithm == "a2c") {
+    agents::A2COptions o = e.agent.a2c;
+    o.common.seed = seed;
+    t = std::make_unique<agents::A2C>(env, policy, o);
+  } else if (e.agent.algorithm == "ppo") {
+    agents::PPOOptions o = e.agent.ppo;
+    o.common.seed = seed;
+    t = std::make_unique<agents::PPO>(env, policy, o);
+  } else {
+    agents::ReinforceOptions o = e.agent.reinforce;
+    o.common.seed = seed;
+    t = std::make_unique<agents::Reinforce>(env, policy, o);
+  }
+  const auto& b = e.agent.bonus;
+  if (b.type == "count") t->SetBonus(std::make_shared<agents::CountBonus>(b.beta));
+  if (b.type == "infobot") t->SetBonus(agents::InfoBotBonus::FromCheckpoint(b.checkpoint, io.shape(), b.beta));
+  return t;
+}
+
+// Mean return, length and metrics of `episodes` random-policy episodes (the random algorithm's
+// evaluation), seeded like agents::Evaluate.
+void RandomEvaluate(const scenarios::ScenarioPtr& s, int episodes, uint64_t seed, const std::string& prefix, Json* row) {
+  const int B = std::min(episodes, 16);
+  scenarios::VectorEnv env(s, B, seed, 1000000);
+  RandomPolicy policy(s->info(), SeedFor(seed, 77));
+  const size_t M = s->info().metric_names.size();
+  std::vector<double> sums(M, 0.0);
+  std::vector<int> target(B), count(B, 0);
+  for (int i = 0; i < B; ++i) target[i] = (episodes + i) / B;
+  double ret = 0, len = 0;
+  int n = 0;
+  env.Reset();
+  while (n < episodes) {
+    policy.Act(env);
+    env.Step();
+    for (int i = 0; i < B; ++i) {
+      if (!env.episode_done()[i] || count[i] >= target[i]) continue;
+      ++count[i];
+      ++n;
+      ret += env.episode_return()[i];
+      len += env.episode_length()[i];
+      for (size_t m = 0; m < M; ++m) sums[m] += env.episode_metrics()[i * M + m];
+    }
+  }
+  (*row)[prefix + "return"] = ret / n;
+  (*row)[prefix + "length"] = len / n;
+  for (size_t m = 0; m < M; ++m) (*row)[prefix + s->info().metric_names[m]] = sums[m] / n;
+}
+
+void WriteSummary(const std::string& dir, const std::string& status, int64_t steps, int64_t updates, double wall,
+                  const Json& final_row, const std::string& error = "") {
+  Json s = {{"status", status}, {"env_steps", steps}, {"updates", updates}, {"wall_seconds", wall}};
+  Json fin = Json::object();
+  for (auto it = final_row.begin(); it != final_row.end(); ++it) {
+    if (it.key() == "wall_seconds" || it.key() == "sps" || it.value().is_null()) continue;
+    fin[it.key()] = it.value();
+  }
+  s["final"] = fin;
+  if (!error.empty()) s["error"] = error;
+  WriteFileAtomic((fs::path(dir) / "summary.json").string(), s.dump(2) + "\n");
+}
+
+}  // namespace
+
+int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* stop, std::ostream& progress) {
+  agents::PinThreads();
+  const std::string config = (fs::path(run_dir) / "config.json").string();
+  const Experiment e = LoadExperimentFile(config);
+  if (e.seeds.size() != 1) throw ConfigError(config + ":/seeds", "a run has exactly one seed");
+  const uint64_t seed = e.seeds[0];
+  const std::string ckpt_dir = (fs::path(run_dir) / "checkpoints").string();
+  const std::string ckpt = (fs::path(ckpt_dir) / "latest.pt").string(), sidecar = (fs::path(ckpt_dir) / "latest.json").string();
+  fs::create_directories(ckpt_dir);
+  const auto t0 = Clock::now();
+  const std::vector<std::string> columns = Columns(e);
+  const bool learner = e.agent.algorithm != "random";
+
+  int64_t steps = 0, updates = 0;
+  double wall_before = 0;
+  Json last_row = Json::object(), last_eval = Json::object();
+  auto wall = [&] { return wall_before + std::chrono::duration<double>(Clock::now() - t0).count(); };
+  int64_t start_steps = 0;
+
+  std::unique_ptr<scenarios::VectorEnv> env = std::make_unique<scenarios::VectorEnv>(e.scenario, e.num_envs, seed);
+  std::unique_ptr<agents::Trainer> trainer;
+  std::unique_ptr<RandomPolicy> random;
+  int64_t keep = -1;
+  if (learner) {
+    trainer = MakeTrainer(e, seed, *env);
+    if (resume && fs::exists(ckpt) && fs::exists(sidecar)) {
+      trainer->LoadCheckpoint(ckpt);
+      const Json side = ParseJson(ReadFile(sidecar), sidecar);
+      keep = side.at("updates").get<int64_t>();
+      wall_before = side.at("wall_seconds").get<double>();
+      if (trainer->updates() != keep)
+        throw RuntimeError(sidecar + " says update " + std::to_string(keep) + " but " + ckpt + " holds update " +
+                           std::to_string(trainer->updates()) + "; start over with --force");
+      steps = trainer->env_steps();
+      updates = trainer->updates();
+      start_steps = steps;
+    }
+  } else {
+    random = std::make_unique<RandomPolicy>(e.scenario->info(), SeedFor(seed, 1u << 30));
+    env->Reset();
+  }
+  MetricsWriter metrics(run_dir, columns, keep);
+  WriteSummary(run_dir, "running", steps, updates, wall(), last_row);
+
+  std::deque<agents::EpisodeRecord> random_log;  // the random algorithm's episode window
+  int64_t random_episodes = 0;
+  const size_t M = e.scenario->info().metric_names.size();
+
+  auto evaluate = [&](Json* row) {
+    for (size_t k = 0; k < e.eval_scenarios.size(); ++k) {
+      const auto& es = e.eval_scenarios[k];
+      const std::string prefix = "eval/" + es.label + "/";
+      const uint64_t eval_seed = SeedFor(seed, 7000 + k);
+      if (!learner) {
+        RandomEvaluate(es.scenario, e.eval_episodes, eval_seed, prefix, row);
+        continue;
+      }
+      agents::EvalOptions o;
+      o.episodes = e.eval_episodes;
+      o.greedy = e.eval_greedy;
+      o.seed = eval_seed;
+      const agents::EvalResult r = agents::Evaluate(trainer->policy(), es.scenario, o);
+      (*row)[prefix + "return"] = r.mean_return;
+      (*row)[prefix + "length"] = r.mean_length;
+      (*row)[prefix + "kl"] = r.mean_kl;
+      for (const auto& [name, v] : r.metrics) (*row)[prefix + name] = v;
+    }
+  };
+  auto checkpoint = [&] {
+    if (!learner) return;
+    trainer->SaveCheckpoint(ckpt);
+    WriteFileAtomic(sidecar, Json{{"env_steps", steps}, {"updates", updates}, {"wall_seconds", wall()}}.dump() + "\n");
+  };
+
+  while (steps < e.env_steps) {
+    Json row = Json::object();
+    const int64_t before = steps;
+    if (learner) {
+      const agents::UpdateStats st = trainer->Update();
+      steps = trainer->env_steps();
+      updates = trainer->updates();
+      row["episodes"] = st.episodes;
+      if (st.episodes > 0) {
+        row["return"] = st.mean_return;
+        row["length"] = st.mean_length;
+        for (const auto& [name, v] : st.episode_metrics) row[name] = v;
+      }
+      row["policy_loss"] = st.policy_loss;
+      row["value_loss"] = st.value_loss;
+      row["entropy"] = st.entropy;
+      row["kl"] = st.kl;
+      row["bonus"] = st.bonus;
+    } else {
+      random->Act(*env);
+      env->Step();
+      steps += e.num_envs;
+      ++updates;
+      for (int i = 0; i < e.num_envs; ++i) {
+        if (!env->episode_done()[i]) continue;
+        agents::EpisodeRecord rec;
+        rec.ret = env->episode_return()[i];
+        rec.length = env->episode_length()[i];
+        rec.metrics.assign(env->episode_metrics() + i * M, env->episode_metrics() + (i + 1) * M);
+        random_log.push_back(rec);
+        if (random_log.size() > 100) random_log.pop_front();
+        ++random_episodes;
+      }
+      row["episodes"] = random_episodes;
+      if (!random_log.empty()) {
+        double r = 0, l = 0;
+        std::vector<double> m(M, 0.0);
+        for (const auto& rec : random_log) {
+          r += rec.ret;
+          l += rec.length;
+          for (size_t k = 0; k < M; ++k) m[k] += rec.metrics[k];
+        }
+        const double n = static_cast<double>(random_log.size());
+        row["return"] = r / n;
+        row["length"] = l / n;
+        for (size_t k = 0; k < M; ++k) row[e.scenario->info().metric_names[k]] = m[k] / n;
+      }
+    }
+    const bool last = steps >= e.env_steps;
+    if (stop && stop->load() && !last) {
+      checkpoint();
+      WriteSummary(run_dir, "interrupted", steps, updates, wall(), last_row);
+      return 130;
+    }
+    const bool do_eval = e.evaluates() && (last || Crossed(before, steps, e.eval_every));
+    if (!(last || do_eval || Crossed(before, steps, e.log_every))) {
+      if (Crossed(before, steps, e.checkpoint_every)) checkpoint();
+      continue;
+    }
+    if (do_eval) {
+      last_eval = Json::object();
+      evaluate(&last_eval);
+    }
+    for (auto it = last_eval.begin(); it != last_eval.end(); ++it) row[it.key()] = do_eval ? it.value() : Json();
+    row["step"] = steps;
+    row["update"] = updates;
+    row["wall_seconds"] = wall();
+    const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
+    row["sps"] = secs > 0 ? static_cast<double>(steps - start_steps) / secs : 0.0;
+    metrics.Write(row);
+    last_row = row;
+    for (auto it = last_eval.begin(); it != last_eval.end(); ++it) last_row[it.key()] = it.value();
+    progress << "P " << steps << " " << e.env_steps << " " << row["sps"].get<double>() << " "
+             << (row.contains("return") ? row["return"].get<double>() : std::nan("")) << std::endl;
+    if (last || Crossed(before, steps, e.checkpoint_every)) checkpoint();
+  }
+  WriteSummary(run_dir, "complete", steps, updates, wall(), last_row);
+  return 0;
+}
+
+void EvalCheckpoint(const std::string& checkpoint, const std::string& scenario_target,
+                    const std::vector<std::string>& params, int episodes, bool greedy, std::ostream& out) {
+  agents::PinThreads();
+  if (!fs::exists(checkpoint)) throw RuntimeError("no checkpoint at " + checkpoint);
+  const fs::path run_dir = fs::path(checkpoint).parent_path().parent_path();
+  const std::string config = (run_dir / "config.json").string();
+  if (!fs::exists(config))
+    throw RuntimeError("no " + config + " next to the checkpoint (expected <run>/checkpoints/<file>.pt)");
+  const Experiment e = LoadExperimentFile(config);
+  if (e.agent.algorithm == "random") throw RuntimeError(config + ": a random run has no checkpoint to evaluate");
+  const uint64_t seed = e.seeds[0];
+  scenarios::VectorEnv env(e.scenario, e.num_envs, seed);
+  auto trainer = MakeTrainer(e, seed, env);
+  trainer->LoadCheckpoint(checkpoint);
+  scenarios::ScenarioPtr s;
+  if (scenario_target.empty()) {
+    Json spec = {{"name", e.scenario->info().name}, {"params", e.scenario->params().ToJson()}};
+    for (const std::string& kv : params) {
+      const size_t eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0) throw ConfigError("--param", "expected name=value, got '" + kv + "'");
+      Json v = Json::parse(kv.substr(eq + 1), nullptr, false);
+      if (v.is_discarded()) v = kv.substr(eq + 1);
+      spec["params"][kv.substr(0, eq)] = v;
+    }
+    s = scenarios::MakeScenario(spec, "/scenario");
+  } else {
+    s = ScenarioFromTarget(scenario_target, params);
+  }
+  agents::EvalOptions o;
+  o.episodes = episodes;
+  o.greedy = greedy;
+  o.seed = SeedFor(seed, 9000);
+  const agents::EvalResult r = agents::Evaluate(trainer->policy(), s, o);
+  out << "checkpoint " << checkpoint << " (" << e.name << "/" << e.variant << ", seed " << seed << ", update "
+      << trainer->updates() << ", " << trainer->env_steps() << " env steps)\n";
+  out << "evaluated on " << s->info().name << " " << s->params().ToJson().dump() << ", " << r.episodes << " episodes, "
+      << (greedy ? "greedy" : "stochastic") << "\n";
+  out << "  return " << r.mean_return << ", length " << r.mean_length << ", kl " << r.mean_kl;
+  for (const auto& [name, v] : r.metrics) out << ", " << name << " " << v;
+  out << "\n";
+}
+
+}  // namespace infobot::runner

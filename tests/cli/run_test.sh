@@ -1,0 +1,122 @@
+#!/usr/bin/env bash
+# tests/cli/run_test.sh BIN SOURCE_DIR — `infobot run` end to end on a small A2C tmaze experiment:
+# run folders and their files, the report, refusing to overwrite, --resume after SIGKILL giving the
+# same final metrics as an uninterrupted run, Ctrl-C (SIGINT) checkpointing, --force, a changed
+# experiment refused on --resume, `infobot eval`, and one-line errors for unwritable folders.
+set -u
+bin=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp"
+fail=0
+ok() { echo "ok   $1"; }
+bad() { echo "FAIL $1"; shift; for f in "$@"; do [ -f "$f" ] && tail -20 "$f"; done; fail=1; }
+py=/usr/bin/python3
+
+cat >exp.json <<'JSON'
+{
+  "name": "cli_run",
+  "scenario": {"name": "gridworld/tmaze"},
+  "agent": {"algorithm": "a2c", "network": {"actor_hidden": [32], "critic_hidden": [32]}},
+  "budget": {"env_steps": 24000, "num_envs": 8},
+  "evaluation": {"every": 8000, "episodes": 16, "scenarios": {"left": {"params": {"goal_side": "left"}}}},
+  "checkpoint": {"every": 4000},
+  "log": {"every": 2000},
+  "seeds": 2,
+  "reference": {"metric": "eval/train/success", "value": 1.0, "source": "made up for the test"},
+  "variants": {"infobot": {}, "baseline": {"agent": {"network": {"bottleneck": "none"}}}}
+}
+JSON
+
+# 1. A fresh run: 2 variants x 2 seeds, all files, the report.
+"$bin" run exp.json --jobs 2 >run1.out 2>run1.err; rc=$?
+run=runs/cli_run/infobot/seed-1
+if [ $rc = 0 ] && [ -s $run/config.json ] && [ -s $run/metrics.csv ] && [ -s $run/metrics.jsonl ] &&
+   [ -s $run/checkpoints/latest.pt ] && grep -q '"complete"' $run/summary.json && [ -s runs/cli_run/report.md ] &&
+   [ -s runs/cli_run/report.csv ] && grep -q "paper 1" runs/cli_run/report.md; then ok run-files; else bad run-files run1.out run1.err; fi
+[ "$(wc -l <$run/metrics.csv)" = 13 ] && ok metrics-rows || bad "metrics-rows: $(wc -l <$run/metrics.csv) lines" $run/metrics.csv
+if $py -c "import matplotlib" 2>/dev/null; then
+  [ -s runs/cli_run/plots/eval_train_success.png ] && ok plots || bad plots run1.out
+fi
+# The resolved config of a run is itself a valid experiment.
+"$bin" validate $run/config.json >/dev/null 2>&1 && ok run-config-valid || bad run-config-valid
+
+# 2. Never overwritten without a flag; --resume on complete runs skips them.
+"$bin" run exp.json >o.out 2>o.err; rc=$?
+[ $rc = 2 ] && grep -q "already exist" o.err && [ "$(wc -l <o.err)" = 1 ] && ok no-overwrite || bad no-overwrite o.err
+"$bin" run exp.json --resume >r.out 2>r.err && grep -q "complete" r.out && ok resume-complete || bad resume-complete r.out r.err
+
+# 3. SIGKILL after the first checkpoint, then --resume: the same final metrics as uninterrupted.
+setsid "$bin" run exp.json --variant infobot --seeds 1 --out killed >k.out 2>k.err &
+pid=$!
+for _ in $(seq 1 300); do
+  [ -f killed/cli_run/infobot/seed-0/checkpoints/latest.json ] && break
+  sleep 0.05
+done
+sleep 0.2
+kill -9 -- -"$(ps -o pgid= -p $pid | tr -d ' ')" 2>/dev/null
+wait $pid 2>/dev/null
+if grep -q '"complete"' killed/cli_run/infobot/seed-0/summary.json 2>/dev/null; then
+  echo "note: the run finished before it could be killed; the resume check is vacuous"
+fi
+"$bin" run exp.json --variant infobot --seeds 1 --out killed --resume >k2.out 2>k2.err; rc=$?
+same=$($py - <<'PY'
+import json
+a = json.load(open("runs/cli_run/infobot/seed-0/summary.json"))
+b = json.load(open("killed/cli_run/infobot/seed-0/summary.json"))
+print("same" if a["final"] == b["final"] and b["status"] == "complete" else "differ: %s vs %s" % (a["final"], b["final"]))
+PY
+)
+[ $rc = 0 ] && [ "$same" = same ] && ok resume-after-sigkill || bad "resume-after-sigkill ($same)" k2.out k2.err
+
+# 4. Ctrl-C: the job finishes its update, checkpoints and exits, status 130; --resume completes it.
+# (A budget it cannot finish before the signal; equality after a resume is checked above.)
+long=(--variant baseline --seeds 1 --out stopped --set budget.env_steps=2000000)
+"$bin" run exp.json "${long[@]}" >s.out 2>s.err &
+pid=$!
+for _ in $(seq 1 300); do
+  [ -f stopped/cli_run/baseline/seed-0/checkpoints/latest.json ] && break
+  sleep 0.05
+done
+kill -INT $pid
+wait $pid; rc=$?
+sum=stopped/cli_run/baseline/seed-0/summary.json
+if [ $rc = 130 ] && grep -q "interrupted" s.out && grep -q '"interrupted"' $sum; then ok sigint; else bad "sigint (exit $rc)" s.out s.err $sum; fi
+steps=$($py -c "import json; print(json.load(open('$sum'))['env_steps'])")
+ck=$($py -c "import json; print(json.load(open('stopped/cli_run/baseline/seed-0/checkpoints/latest.json'))['env_steps'])")
+[ "$steps" = "$ck" ] && ok sigint-checkpoint || bad "sigint-checkpoint: summary at $steps, checkpoint at $ck"
+"$bin" run exp.json "${long[@]}" --set budget.env_steps=2000000 --resume --jobs 1 >s2.out 2>s2.err &
+pid=$!
+sleep 3
+kill -INT $pid
+wait $pid
+now=$($py -c "import json; print(json.load(open('$sum'))['env_steps'])")
+[ "$now" -gt "$steps" ] && ok resume-continues || bad "resume-continues: $steps -> $now" s2.out s2.err
+
+# 5. A changed experiment is refused on --resume; --force starts over.
+"$bin" run exp.json --resume --set agent.options.lr=0.001 >c.out 2>c.err; rc=$?
+[ $rc = 2 ] && grep -q "differs from the experiment" c.err && ok resume-changed || bad resume-changed c.err
+"$bin" run exp.json --force --variant baseline --seeds 1 --set budget.env_steps=800 --set evaluation.every=0 >f.out 2>f.err; rc=$?
+[ $rc = 0 ] && grep -q '"env_steps": 800' runs/cli_run/baseline/seed-0/summary.json && ok force || bad force f.out f.err
+
+# 6. eval on a checkpoint, on its own scenario and on a parameter change.
+"$bin" eval runs/cli_run/infobot/seed-0/checkpoints/latest.pt --episodes 8 >e.out 2>e.err && grep -q "return" e.out &&
+  ok eval || bad eval e.out e.err
+"$bin" eval runs/cli_run/infobot/seed-0/checkpoints/latest.pt -p goal_side=left --episodes 8 >e2.out 2>e2.err &&
+  grep -q '"goal_side":"left"' e2.out && ok eval-params || bad eval-params e2.out e2.err
+"$bin" eval runs/cli_run/infobot/seed-0/checkpoints/latest.pt -p corridor_length=6 >e4.out 2>e4.err; rc=$?
+[ $rc = 1 ] && grep -q "differ from the policy's" e4.err && ok eval-shape || bad eval-shape e4.err
+"$bin" eval runs/nothing/checkpoints/latest.pt >e3.out 2>e3.err; rc=$?
+[ $rc = 1 ] && grep -q "no checkpoint" e3.err && ok eval-missing || bad eval-missing e3.err
+
+# 7. Faults: an unwritable output folder, a report of nothing, a bad variant name.
+"$bin" run exp.json --out /proc/infobot >u.out 2>u.err; rc=$?
+[ $rc = 1 ] && [ "$(wc -l <u.err)" = 1 ] && grep -q "cannot create the run folder" u.err && ok unwritable || bad unwritable u.err
+"$bin" report "$tmp/none" >n.out 2>n.err; rc=$?
+[ $rc = 1 ] && grep -q "no experiment folder" n.err && ok report-missing || bad report-missing n.err
+"$bin" run exp.json --variant basline >v.out 2>v.err; rc=$?
+[ $rc = 2 ] && grep -q 'did you mean "baseline"' v.err && ok variant-typo || bad variant-typo v.err
+
+if [ $fail = 0 ]; then echo "run: all passed"; fi
+exit $fail
