@@ -38,7 +38,7 @@ check no-command 2 "error" -- "$bin"
 check unknown-option 2 "error" -- "$bin" run "$tmp/bad.json" --bogus
 check help 0 "Usage" -- "$bin" run --help
 echo '{"name": "tiny", "scenario": {"name": "gridworld/tmaze"}, "budget": {"env_steps": 400, "num_envs": 4}, "seeds": 2}' >"$tmp/tiny.json"
-check run-random 0 "tiny/default/seed-1 *complete" -- "$bin" run "$tmp/tiny.json" --out "$tmp/runs"
+check run-random 0 "default/seed-1 *complete" -- "$bin" run "$tmp/tiny.json" --out "$tmp/runs"
 check run-random-report 0 "| return |" -- cat "$tmp/runs/tiny/report.md"
 check render 0 "episode.gif (9 frames)" -- "$bin" render particles/mordatch --max-frames 9 --out "$tmp/r"
 if [ "$(head -c 6 "$tmp/r/episode.gif" 2>/dev/null)" != "GIF89a" ] || [ ! -s "$tmp/r/frame_008.png" ]; then

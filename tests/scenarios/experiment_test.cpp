@@ -211,7 +211,7 @@ TEST_CASE("variants are JSON merge patches onto the base", "[experiment]") {
   CHECK(arr.variants[0].agent.network.actor_hidden == std::vector<int>{256});
 }
 
-TEST_CASE("--set overrides, the variant filter and the seed count", "[experiment]") {
+TEST_CASE("plans: --set overrides, the variant filter and the seed count", "[experiment]") {
   PlanOptions o;
   o.set = {"agent.options.lr=0.002", "/budget/num_envs=2", "scenario.params.goal_side=left", "description=quick"};
   o.variants = {"baseline"};
