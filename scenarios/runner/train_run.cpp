@@ -219,6 +219,19 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
         if (random_log.size() > 100) random_log.pop_front();
         ++random_episodes;
       }
+    }
+    const bool last = steps >= e.env_steps;
+    if (stop && stop->load() && !last) {
+      checkpoint();
+      WriteSummary(run_dir, "interrupted", steps, updates, wall(), last_row);
+      return 130;
+    }
+    const bool do_eval = e.evaluates() && (last || Crossed(before, steps, e.eval_every));
+    if (!(last || do_eval || Crossed(before, steps, e.log_every))) {
+      if (Crossed(before, steps, e.checkpoint_every)) checkpoint();
+      continue;
+    }
+    if (!learner) {  // the random algorithm's window statistics, at log points only
       row["episodes"] = random_episodes;
       if (!random_log.empty()) {
         double r = 0, l = 0;
@@ -233,17 +246,6 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
         row["length"] = l / n;
         for (size_t k = 0; k < M; ++k) row[e.scenario->info().metric_names[k]] = m[k] / n;
       }
-    }
-    const bool last = steps >= e.env_steps;
-    if (stop && stop->load() && !last) {
-      checkpoint();
-      WriteSummary(run_dir, "interrupted", steps, updates, wall(), last_row);
-      return 130;
-    }
-    const bool do_eval = e.evaluates() && (last || Crossed(before, steps, e.eval_every));
-    if (!(last || do_eval || Crossed(before, steps, e.log_every))) {
-      if (Crossed(before, steps, e.checkpoint_every)) checkpoint();
-      continue;
     }
     if (do_eval) {
       last_eval = Json::object();
