@@ -14,7 +14,7 @@ double Since(std::chrono::steady_clock::time_point t0) {
 A2C::A2C(scenarios::VectorEnv& env, Policy policy, const A2COptions& options)
     : Trainer(env, std::move(policy), options.common), options_(options) {
   optimizer_ = std::make_unique<torch::optim::RMSprop>(
-      policy_->parameters(),
+      OptimizerParams(),
       torch::optim::RMSpropOptions(options.common.lr).alpha(options.rms_alpha).eps(options.rms_eps));
 }
 
@@ -36,7 +36,7 @@ UpdateStats A2C::Update() {
     {
       torch::NoGradGuard no_grad;
       const auto e = Noise(N);
-      auto out = policy_->forward(obs_, goal_, hidden_, e);
+      auto out = policy_->forward(obs_, goal_, hidden_, e, /*with_value=*/false);
       Sample(out, &d, &c);
       kl = out.kl;
       next_hidden = out.hidden;

@@ -37,7 +37,7 @@ EvalResult Evaluate(Policy policy, const scenarios::ScenarioPtr& scenario, const
     torch::Tensor eps;
     if (!o.greedy && policy->has_bottleneck())
       eps = at::normal(0.0, 1.0, {rows, policy->z_dim()}, gen);
-    auto out = policy->forward(io.Obs(), io.Goal(), hidden, eps);
+    auto out = policy->forward(io.Obs(), io.Goal(), hidden, eps, /*with_value=*/false);
     kl_sum += out.kl.sum().item<double>();
     kl_count += rows;
     torch::Tensor d, c;

@@ -80,7 +80,8 @@ torch::Tensor PolicyImpl::Features(const torch::Tensor& obs) {
   return torch::tanh(feature_->forward(obs.flatten(1)));
 }
 
-PolicyOutput PolicyImpl::Heads(const torch::Tensor& h, const torch::Tensor& goal, const torch::Tensor& eps) {
+PolicyOutput PolicyImpl::Heads(const torch::Tensor& h, const torch::Tensor& goal, const torch::Tensor& eps,
+                               bool with_value) {
   torch::Tensor actor_in, kl;
   if (has_bottleneck()) {
     const auto b = bottleneck_->forward(h, goal, eps);
@@ -91,23 +92,23 @@ PolicyOutput PolicyImpl::Heads(const torch::Tensor& h, const torch::Tensor& goal
     kl = torch::zeros({h.size(0)}, h.options());
   }
   const auto a = actor_->forward(actor_in);
-  const auto c = critic_->forward(shape_.goal_dim > 0 ? torch::cat({h, goal}, -1) : h);
+  torch::Tensor value;
+  if (with_value) value = value_->forward(critic_->forward(shape_.goal_dim > 0 ? torch::cat({h, goal}, -1) : h)).squeeze(-1);
   torch::Tensor logits = logits_ ? logits_->forward(a) : torch::Tensor();
   torch::Tensor mean = mean_ ? mean_->forward(a) : torch::Tensor();
   torch::Tensor log_std = mean_ ? log_std_.expand_as(mean) : torch::Tensor();
-  return PolicyOutput{ActionDistribution(shape_.nvec, logits, mean, log_std), value_->forward(c).squeeze(-1), kl,
-                      torch::Tensor()};
+  return PolicyOutput{ActionDistribution(shape_.nvec, logits, mean, log_std), value, kl, torch::Tensor()};
 }
 
 PolicyOutput PolicyImpl::forward(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
-                                 const torch::Tensor& eps) {
+                                 const torch::Tensor& eps, bool with_value) {
   auto h = Features(obs);
   torch::Tensor next;
   if (recurrent()) {
     next = gru_->forward(h, hidden);
     h = next;
   }
-  auto out = Heads(h, goal, eps);
+  auto out = Heads(h, goal, eps, with_value);
   out.hidden = next;
   return out;
 }

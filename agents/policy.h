@@ -44,8 +44,9 @@ class PolicyImpl : public torch::nn::Module {
 
   // One step for N rows. `hidden`: [N, H] for the gru body (ignored otherwise). `eps`: [N, z_dim]
   // standard-normal noise for the bottleneck sample, or undefined for the mean (evaluation).
+  // `with_value` = false skips the critic (a rollout that only acts): `value` is then undefined.
   PolicyOutput forward(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
-                       const torch::Tensor& eps);
+                       const torch::Tensor& eps, bool with_value = true);
   // T steps of N rows: obs [T, N, ...], goal [T, N, G], eps [T, N, Z] or undefined,
   // starts [T, N] (1 where a new episode begins at t: the recurrent state is zeroed before t),
   // h0 [N, H]. Outputs are flattened to T*N rows.
@@ -65,7 +66,7 @@ class PolicyImpl : public torch::nn::Module {
 
  private:
   torch::Tensor Features(const torch::Tensor& obs);  // the non-recurrent part of the body
-  PolicyOutput Heads(const torch::Tensor& h, const torch::Tensor& goal, const torch::Tensor& eps);
+  PolicyOutput Heads(const torch::Tensor& h, const torch::Tensor& goal, const torch::Tensor& eps, bool with_value = true);
 
   NetworkShape shape_;
   NetworkOptions options_;

@@ -16,7 +16,7 @@ double Since(std::chrono::steady_clock::time_point t0) {
 
 PPO::PPO(scenarios::VectorEnv& env, Policy policy, const PPOOptions& options)
     : Trainer(env, std::move(policy), options.common), options_(options) {
-  optimizer_ = std::make_unique<torch::optim::Adam>(policy_->parameters(),
+  optimizer_ = std::make_unique<torch::optim::Adam>(OptimizerParams(),
                                                     torch::optim::AdamOptions(options.common.lr).eps(options.adam_eps));
   const int64_t samples = static_cast<int64_t>(options.n_steps) * io_.rows();
   const int64_t units = policy_->recurrent() ? io_.rows() : samples;

@@ -14,7 +14,7 @@ double Since(std::chrono::steady_clock::time_point t0) {
 Reinforce::Reinforce(scenarios::VectorEnv& env, Policy policy, const ReinforceOptions& options)
     : Trainer(env, std::move(policy), options.common), options_(options) {
   optimizer_ =
-      std::make_unique<torch::optim::Adam>(policy_->parameters(), torch::optim::AdamOptions(options.common.lr));
+      std::make_unique<torch::optim::Adam>(OptimizerParams(), torch::optim::AdamOptions(options.common.lr));
 }
 
 UpdateStats Reinforce::Update() {

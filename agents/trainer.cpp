@@ -111,6 +111,29 @@ Trainer::Trainer(scenarios::VectorEnv& env, Policy policy, const CommonOptions& 
   obs_ = io_.Obs();
   goal_ = io_.Goal();
   if (policy_->recurrent()) hidden_ = torch::zeros({io_.rows(), policy_->hidden_size()});
+  FlattenParameters();
+}
+
+void Trainer::FlattenParameters() {
+  torch::NoGradGuard no_grad;
+  auto params = policy_->parameters();
+  int64_t total = 0;
+  for (const auto& p : params) total += p.numel();
+  if (!flat_params_.defined()) {
+    flat_params_ = torch::empty({total});
+    flat_grads_ = torch::zeros({total});
+  }
+  INFOBOT_CHECK(flat_params_.numel() == total);
+  int64_t off = 0;
+  for (auto& p : params) {
+    const int64_t n = p.numel();
+    auto slice = flat_params_.narrow(0, off, n);
+    slice.copy_(p.detach().reshape({-1}));
+    p.set_data(slice.view(p.sizes()));
+    p.mutable_grad() = flat_grads_.narrow(0, off, n).view(p.sizes());
+    off += n;
+  }
+  flat_params_.mutable_grad() = flat_grads_;
 }
 
 void Trainer::SetGoalProvider(std::shared_ptr<ValueBufferGoal> provider, int refresh_every) {
@@ -156,7 +179,7 @@ void Trainer::Step(torch::Tensor loss) {
   CheckFinite(loss, "the total loss");
   optimizer_->zero_grad();
   loss.backward();
-  const auto norm = torch::nn::utils::clip_grad_norm_(policy_->parameters(), common_.max_grad_norm);
+  const auto norm = torch::nn::utils::clip_grad_norm_(OptimizerParams(), common_.max_grad_norm);
   if (!std::isfinite(norm)) CheckFinite(torch::tensor(norm), "the gradient norm");
   optimizer_->step();
 }
@@ -193,7 +216,7 @@ UpdateStats Trainer::Finish(UpdateStats s) {
 }
 
 Json Trainer::Metadata() const {
-  return Json{{"format", "infobot-checkpoint-1"},
+  return Json{{"format", "infobot-checkpoint-2"},
               {"algorithm", algorithm()},
               {"scenario", env_.info().name},
               {"num_envs", env_.num_envs()},
@@ -269,6 +292,7 @@ void Trainer::LoadCheckpoint(const std::string& path) {
     torch::serialize::InputArchive net, opt;
     archive.read("policy", net);
     policy_->load(net);
+    FlattenParameters();  // loading gave the parameters new storage: point them back into the buffer
     archive.read("optimizer", opt);
     optimizer_->load(opt);
     // InputArchive::read into a defined tensor calls set_(), which needs the same dtype: read

@@ -102,6 +102,14 @@ class Trainer {
   void LoadCheckpoint(const std::string& path);
 
  protected:
+  // Every parameter of the policy is a view into one flat buffer, and every gradient a view into
+  // another: the optimiser and the gradient clipping then run a handful of operations on one
+  // tensor instead of a few per parameter (LibTorch's per-operation overhead dominates networks
+  // this small). Algorithms build their optimiser over OptimizerParams(). Called by the
+  // constructor and again after a checkpoint is loaded (loading replaces parameter storage).
+  void FlattenParameters();
+  std::vector<torch::Tensor> OptimizerParams() const { return {flat_params_}; }
+
   // Throws RuntimeError naming the term and the update when a loss term is NaN or infinite.
   void CheckFinite(const torch::Tensor& value, const char* term) const;
   // Clips gradients, checks them, steps the optimiser.
@@ -127,6 +135,7 @@ class Trainer {
   std::shared_ptr<ValueBufferGoal> goal_provider_;
   int goal_refresh_every_ = 10;
   torch::Tensor obs_, goal_, hidden_;  // the current observation and recurrent state
+  torch::Tensor flat_params_, flat_grads_;
   int64_t env_steps_ = 0, updates_ = 0, episodes_ = 0;
   std::deque<EpisodeRecord> episode_log_;
 };
