@@ -65,6 +65,7 @@ add_subdirectory(render)      # Cairo canvas, PNG and GIF output (no LibTorch)
 add_subdirectory(particles)   # Box2D particle world and its scenarios (no LibTorch)
 add_subdirectory(gridworld)   # grid scenarios (no LibTorch)
 add_subdirectory(agents)      # LibTorch: bottleneck, policies, trainers
+add_subdirectory(comm)        # LibTorch: the listener gate
 add_subdirectory(scenarios/runner)  # experiment loader, runner, `infobot` CLI
 add_subdirectory(bench)       # benchmark executables
 

@@ -32,18 +32,19 @@ UpdateStats A2C::Update() {
   // 1. Rollout: T steps of N rows with the current policy (no gradients).
   for (int t = 0; t < T; ++t) {
     auto t0 = Clock::now();
-    torch::Tensor d, c, kl, next_hidden;
+    torch::Tensor d, c, kl, next_hidden, goal_in;
     {
       torch::NoGradGuard no_grad;
       const auto e = Noise(N);
-      auto out = policy_->forward(obs_, goal_, hidden_, e, /*with_value=*/false);
+      goal_in = Filtered(obs_, goal_, hidden_);
+      auto out = policy_->forward(obs_, goal_in, hidden_, e, /*with_value=*/false);
       Sample(out, &d, &c);
       kl = out.kl;
       next_hidden = out.hidden;
       eps.push_back(e);
     }
     obs.push_back(obs_);
-    goal.push_back(goal_);
+    goal.push_back(goal_in);
     disc.push_back(d);
     cont.push_back(c);
     kls.push_back(kl);
@@ -67,7 +68,9 @@ UpdateStats A2C::Update() {
     }
     if (truncated.any().item<bool>()) {  // bootstrap a time-limit end from its final observation
       torch::NoGradGuard no_grad;
-      r = r + gamma * truncated * policy_->Value(io_.FinalObs(), CurrentFinalGoal(), hidden_);
+      const auto final_obs = io_.FinalObs();
+      r = r + gamma * truncated *
+                  policy_->Value(final_obs, Filtered(final_obs, CurrentFinalGoal(), hidden_, false), hidden_);
     }
     rewards.push_back(r - beta * kl);  // the modified reward r - beta * KL
     dones.push_back(done);
@@ -85,7 +88,7 @@ UpdateStats A2C::Update() {
   torch::Tensor R;
   {
     torch::NoGradGuard no_grad;
-    R = policy_->Value(obs_, goal_, hidden_);
+    R = policy_->Value(obs_, Filtered(obs_, goal_, hidden_, false), hidden_);
   }
   std::vector<torch::Tensor> returns(T);
   for (int t = T - 1; t >= 0; --t) {
@@ -116,6 +119,11 @@ UpdateStats A2C::Update() {
   stats.value_loss = value_loss.item<double>();
   stats.entropy = entropy.item<double>();
   stats.kl = kl.item<double>();
+  if (filter_) {
+    const auto names = filter_->StatNames();
+    const auto values = filter_->TakeStats();
+    for (size_t k = 0; k < names.size(); ++k) stats.filter_stats.emplace_back(names[k], values[k]);
+  }
   return Finish(stats);
 }
 

@@ -54,3 +54,4 @@ BottleneckOutput BottleneckImpl::forward(const torch::Tensor& h, const torch::Te
 }
 
 }  // namespace infobot::agents
+

@@ -21,6 +21,7 @@ EvalResult Evaluate(Policy policy, const scenarios::ScenarioPtr& scenario, const
   at::Generator gen = at::detail::createCPUGenerator(SeedFor(o.seed, 77));
   const int rows = io.rows(), agents = env.info().num_agents();
   const size_t M = env.info().metric_names.size();
+  if (o.withhold_messages) std::fill(env.delivery(), env.delivery() + static_cast<size_t>(B) * agents * agents, 0);
   env.Reset();
   torch::Tensor hidden;
   if (policy->recurrent()) hidden = torch::zeros({rows, policy->hidden_size()});
@@ -37,7 +38,9 @@ EvalResult Evaluate(Policy policy, const scenarios::ScenarioPtr& scenario, const
     torch::Tensor eps;
     if (!o.greedy && policy->has_bottleneck())
       eps = at::normal(0.0, 1.0, {rows, policy->z_dim()}, gen);
-    auto out = policy->forward(io.Obs(), io.Goal(), hidden, eps, /*with_value=*/false);
+    const auto obs = io.Obs();
+    const auto goal = o.filter ? o.filter->Apply(*policy, obs, io.Goal(), hidden) : io.Goal();
+    auto out = policy->forward(obs, goal, hidden, eps, /*with_value=*/false);
     kl_sum += out.kl.sum().item<double>();
     kl_count += rows;
     torch::Tensor d, c;
@@ -62,7 +65,11 @@ EvalResult Evaluate(Policy policy, const scenarios::ScenarioPtr& scenario, const
     }
   }
   INFOBOT_CHECK(r.episodes == o.episodes);
-  (void)agents;
+  if (o.filter) {
+    const auto names = o.filter->StatNames();
+    const auto values = o.filter->TakeStats();
+    for (size_t k = 0; k < names.size(); ++k) r.filter_stats.emplace_back(names[k], values[k]);
+  }
   r.mean_return = ret / r.episodes;
   r.mean_length = len / r.episodes;
   r.mean_kl = kl_count > 0 ? kl_sum / static_cast<double>(kl_count) : 0.0;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "agents/policy.h"
+#include "agents/trainer.h"
 #include "scenarios/scenario.h"
 
 namespace infobot::agents {
@@ -19,6 +20,8 @@ struct EvalOptions {
   int num_envs = 16;   // instances stepped together (at most `episodes`)
   bool greedy = true;
   uint64_t seed = 0;
+  bool withhold_messages = false;       // the delivery mask all zeros (communication "off")
+  std::shared_ptr<GoalFilter> filter;   // e.g. the listener gate (a fresh one per evaluation)
 };
 
 struct EvalResult {
@@ -26,6 +29,7 @@ struct EvalResult {
   double mean_return = 0, mean_length = 0;
   double mean_kl = 0;  // bottleneck KL per agent-step over the evaluated episodes
   std::vector<std::pair<std::string, double>> metrics;  // the scenario's episode metrics, means
+  std::vector<std::pair<std::string, double>> filter_stats;  // the filter's, over the whole evaluation
 };
 
 // The policy's shape must match the scenario's (RuntimeError naming both otherwise).

@@ -83,6 +83,8 @@ Json AgentConfig::ToJson() const {
     o["value_baseline"] = reinforce.value_baseline;
   }
   j["options"] = o;
+  j["comm"] = Json{{"mode", comm.mode}};
+  if (comm.mode == "gate") j["comm"]["tau"] = comm.tau;
   j["bonus"] = Json{{"type", bonus.type}};
   if (bonus.type != "none") j["bonus"]["beta"] = bonus.beta;
   if (bonus.type == "infobot") j["bonus"]["checkpoint"] = bonus.checkpoint;
@@ -129,6 +131,17 @@ AgentConfig AgentConfig::FromJson(const Json& j, const std::string& path) {
                                                 "(\"checkpoint\": \"runs/.../checkpoints/latest.pt\")");
     if (c.bonus.type != "infobot" && !c.bonus.checkpoint.empty())
       throw ConfigError(q.PathOf("checkpoint"), "only the infobot bonus reads a checkpoint (type is \"" + c.bonus.type + "\")");
+    q.Finish();
+  }
+  if (const Json* m = r.Optional("comm")) {
+    ObjectReader q(*m, r.PathOf("comm"));
+    c.comm.mode = q.Choice("mode", c.comm.mode, {"on", "off", "gate"});
+    c.comm.tau = q.Float("tau", c.comm.tau, 0.0, 1e6);
+    if (c.comm.mode == "gate" && c.algorithm != "a2c")
+      throw ConfigError(q.PathOf("mode"), "the listener gate is implemented for \"a2c\" only (algorithm is \"" +
+                                              c.algorithm + "\")");
+    if (q.Has("tau") && c.comm.mode != "gate")
+      throw ConfigError(q.PathOf("tau"), "tau is the gate's threshold; it needs \"mode\": \"gate\"");
     q.Finish();
   }
   r.Finish();

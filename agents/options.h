@@ -6,7 +6,8 @@
 //   {"algorithm": "a2c" | "ppo" | "reinforce" | "random",
 //    "network": {NetworkOptions},                          see NetworkOptions below
 //    "options": {CommonOptions keys + the algorithm's}, the defaults are each algorithm's usual ones
-//    "bonus":   {"type": "none" | "count" | "infobot", "beta": 0.01, "checkpoint": "path.pt"}}
+//    "bonus":   {"type": "none" | "count" | "infobot", "beta": 0.01, "checkpoint": "path.pt"},
+//    "comm":    {"mode": "on" | "off" | "gate", "tau": 0.05}}
 #pragma once
 
 #include <cstdint>
@@ -83,6 +84,16 @@ struct BonusOptions {
   std::string checkpoint;     // infobot: the training checkpoint whose encoder is frozen
 };
 
+// Communication (particle scenarios): "on" delivers every message; "off" withholds all of them (the
+// environment's delivery mask is zero: messages read as zeros, the no-communication setting);
+// "gate" delivers a message only when it moves the listener's action distribution by more than
+// `tau` nats over the habit (comm/gate.h; A2C). The cost beta weighs is the bottleneck's KL on z,
+// KL(p(z|s,m) || q(z|s)); the action-space KL(pi(.|s,m) || pi_0(.|s)) is measured (message_kl).
+struct CommOptions {
+  std::string mode = "on";  // "on" | "off" | "gate"
+  double tau = 0.05;
+};
+
 // The "agent" block of an experiment file.
 struct AgentConfig {
   std::string algorithm = "a2c";
@@ -91,6 +102,7 @@ struct AgentConfig {
   PPOOptions ppo;
   ReinforceOptions reinforce;
   BonusOptions bonus;
+  CommOptions comm;
 
   const CommonOptions& common() const;
   // The resolved block: every default filled in, only the chosen algorithm's options.

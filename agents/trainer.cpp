@@ -136,6 +136,19 @@ void Trainer::FlattenParameters() {
   flat_params_.mutable_grad() = flat_grads_;
 }
 
+void Trainer::SetGoalFilter(std::shared_ptr<GoalFilter> filter) {
+  if (algorithm() != "a2c")
+    throw ConfigError("/agent/comm/mode", "the listener gate is implemented for a2c only, this run uses " + algorithm());
+  filter_ = std::move(filter);
+}
+
+torch::Tensor Trainer::Filtered(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
+                                bool count) {
+  if (!filter_) return goal;
+  torch::NoGradGuard no_grad;
+  return filter_->Apply(*policy_, obs, goal, hidden, count);
+}
+
 void Trainer::SetGoalProvider(std::shared_ptr<ValueBufferGoal> provider, int refresh_every) {
   INFOBOT_CHECK(refresh_every >= 1);
   goal_provider_ = std::move(provider);

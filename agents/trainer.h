@@ -38,6 +38,7 @@ struct UpdateStats {
   double policy_loss = 0, value_loss = 0, entropy = 0, kl = 0, bonus = 0;
   double mean_return = 0, mean_length = 0;  // over the last episode_window episodes
   std::vector<std::pair<std::string, double>> episode_metrics;  // window means, e.g. success
+  std::vector<std::pair<std::string, double>> filter_stats;     // the goal filter's, e.g. comm_rate
   int64_t episodes = 0;                                          // finished so far
   double seconds_env = 0, seconds_forward = 0, seconds_backward = 0;  // this update's split
 };
@@ -49,6 +50,20 @@ class Bonus {
   // obs: [N, ...] (the observations the actions were taken from), goal: [N, G]; returns [N].
   virtual torch::Tensor Compute(const torch::Tensor& obs, const torch::Tensor& goal) = 0;
   virtual std::string name() const = 0;
+};
+
+// Transforms the goal channel before the policy sees it: the communication gate (comm/gate.h)
+// withholds received messages that would not change the listener's action. The filtered goal is
+// what the policy acts on and what the update trains on.
+class GoalFilter {
+ public:
+  virtual ~GoalFilter() = default;
+  // goal: [N, G] -> [N, G]. `count` = false for calls that should not enter the statistics.
+  virtual torch::Tensor Apply(PolicyImpl& policy, const torch::Tensor& obs, const torch::Tensor& goal,
+                              const torch::Tensor& hidden, bool count = true) = 0;
+  // The statistics' names (fixed), and their values since the last call (then reset).
+  virtual std::vector<std::string> StatNames() const = 0;
+  virtual std::vector<double> TakeStats() = 0;
 };
 
 // Tensors <-> VectorEnv buffers, rows = instance-major, agent-minor.
@@ -87,6 +102,8 @@ class Trainer {
   virtual UpdateStats Update() = 0;
 
   void SetBonus(std::shared_ptr<Bonus> bonus) { bonus_ = std::move(bonus); }
+  // A2C only (the other trainers reject a filter): see GoalFilter.
+  void SetGoalFilter(std::shared_ptr<GoalFilter> filter);
   // Replaces the scenario's goal channel by the value-buffer goal, re-selected every
   // `refresh_every` updates from the states seen (the policy must use StateGoalShape()).
   void SetGoalProvider(std::shared_ptr<ValueBufferGoal> provider, int refresh_every = 10);
@@ -132,6 +149,10 @@ class Trainer {
   std::unique_ptr<torch::optim::Optimizer> optimizer_;
   at::Generator gen_;
   std::shared_ptr<Bonus> bonus_;
+  std::shared_ptr<GoalFilter> filter_;
+  // The goal the policy acts on: the filter's output when there is one.
+  torch::Tensor Filtered(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
+                         bool count = true);
   std::shared_ptr<ValueBufferGoal> goal_provider_;
   int goal_refresh_every_ = 10;
   torch::Tensor obs_, goal_, hidden_;  // the current observation and recurrent state

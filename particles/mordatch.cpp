@@ -452,6 +452,7 @@ scenarios::ScenarioPtr MakeMordatch(const Params& p, const std::string& path) {
     a.goal = spec->goal_n > 0 ? Space::Box({spec->goal_n}, 0.f, 1.f) : Space::Empty();
     a.discrete_actions = Space::MultiDiscrete(nvec);
     a.continuous_actions = spec->cont_n > 0 ? Space::Box({spec->cont_n}, -1.f, 1.f) : Space::Empty();
+    a.message_blocks = spec->goal_n > 0 ? n - 1 : 0;
     info.agents.push_back(a);
   }
   info.max_episode_steps = static_cast<int>(p.Int("max_steps"));

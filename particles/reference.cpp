@@ -206,6 +206,7 @@ scenarios::ScenarioPtr MakeReference(const Params& p, const std::string& path) {
     a.goal = in_obs ? Space::Empty() : Space::Box({V}, 0.f, 1.f);
     a.discrete_actions = continuous ? Space::MultiDiscrete({speak}) : Space::MultiDiscrete({5, speak});
     a.continuous_actions = continuous ? Space::Box({2}, -1.f, 1.f) : Space::Empty();
+    a.message_blocks = in_obs ? 0 : 1;
     info.agents.push_back(a);
   }
   info.max_episode_steps = static_cast<int>(p.Int("max_steps"));

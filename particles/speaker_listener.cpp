@@ -186,6 +186,7 @@ scenarios::ScenarioPtr MakeSpeakerListener(const Params& p, const std::string& p
   listener.goal = in_obs ? Space::Empty() : Space::Box({V}, 0.f, 1.f);
   listener.discrete_actions = continuous ? Space::MultiDiscrete({}) : Space::MultiDiscrete({5});
   listener.continuous_actions = continuous ? Space::Box({2}, -1.f, 1.f) : Space::Empty();
+  listener.message_blocks = in_obs ? 0 : 1;
   info.agents = {speaker, listener};
   info.max_episode_steps = static_cast<int>(p.Int("max_steps"));
   info.metric_names = {"final_distance", "mean_distance"};

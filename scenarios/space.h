@@ -51,6 +51,10 @@ struct AgentSpec {
   Space goal = Space::Empty();               // box; the bottleneck's side information (may be empty)
   Space discrete_actions = Space::MultiDiscrete({});
   Space continuous_actions = Space::Empty(); // box
+  // > 0 when the goal channel holds messages received from other agents: that many equal blocks,
+  // one per speaker (in agent order, skipping this agent). A listener gate (comm/gate.h) withholds
+  // blocks; 0 means the goal channel is not messages.
+  int message_blocks = 0;
 };
 
 }  // namespace infobot::scenarios

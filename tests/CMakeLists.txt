@@ -35,8 +35,9 @@ add_executable(infobot_agents_tests
   agents/decision_state_test.cpp
   agents/trainer_test.cpp
   agents/goal_provider_test.cpp
+  comm/gate_test.cpp
 )
-target_link_libraries(infobot_agents_tests PRIVATE infobot_agents infobot_flags Catch2::Catch2)
+target_link_libraries(infobot_agents_tests PRIVATE infobot_agents infobot_comm infobot_flags Catch2::Catch2)
 target_precompile_headers(infobot_agents_tests REUSE_FROM infobot_agents)
 infobot_link_scenarios(infobot_agents_tests)
 catch_discover_tests(infobot_agents_tests TEST_PREFIX "agents:" PROPERTIES LABELS "agents")

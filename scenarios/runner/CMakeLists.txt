@@ -22,7 +22,7 @@ target_link_libraries(infobot_runner PUBLIC infobot_scenarios infobot_render inf
 
 # LibTorch: one run's training loop and checkpoint evaluation.
 add_library(infobot_train STATIC train_run.cpp)
-target_link_libraries(infobot_train PUBLIC infobot_runner infobot_agents)
+target_link_libraries(infobot_train PUBLIC infobot_runner infobot_agents infobot_comm)
 target_precompile_headers(infobot_train REUSE_FROM infobot_agents)
 
 add_executable(infobot main.cpp)

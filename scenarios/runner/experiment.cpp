@@ -89,6 +89,10 @@ Experiment LoadExperiment(const Json& doc) {
   e.scenario = scenarios::MakeScenario(scenario, "/scenario");
 
   if (const Json* agent = top.Optional("agent")) e.agent = agents::AgentConfig::FromJson(*agent, "/agent");
+  if (e.agent.comm.mode == "gate" && e.scenario->info().agents[0].message_blocks == 0)
+    throw ConfigError("/agent/comm/mode", "the gate withholds messages received on the goal channel, and " +
+                                              e.scenario->info().name +
+                                              "'s goal channel holds none (particle scenarios: \"message_channel\": \"goal\")");
   if (const Json* budget = top.Optional("budget")) {
     ObjectReader b(*budget, "/budget");
     e.num_envs = static_cast<int>(b.Int("num_envs", e.num_envs, 1, 4096));

@@ -11,6 +11,7 @@
 #include "agents/ppo.h"
 #include "agents/reinforce.h"
 #include "agents/threads.h"
+#include "comm/gate.h"
 #include "scenarios/error.h"
 #include "scenarios/runner/experiment.h"
 #include "scenarios/runner/random_policy.h"
@@ -27,23 +28,49 @@ namespace {
 
 bool Crossed(int64_t before, int64_t now, int64_t every) { return every > 0 && now / every > before / every; }
 
+int MessageBlocks(const scenarios::ScenarioPtr& s) { return s->info().agents[0].message_blocks; }
+
+// Communication statistics are measured where there are messages and a habit to compare with.
+bool MeasuresComm(const Experiment& e, const scenarios::ScenarioPtr& s) {
+  return e.agent.algorithm != "random" && MessageBlocks(s) > 0;
+}
+
+// The evaluation's goal filter: the gate itself, or a measuring one (tau 0, nothing withheld).
+std::shared_ptr<agents::GoalFilter> EvalFilter(const Experiment& e, const scenarios::ScenarioPtr& s) {
+  if (!MeasuresComm(e, s)) return nullptr;
+  if (e.agent.comm.mode == "gate") return std::make_shared<comm::MessageGate>(MessageBlocks(s), e.agent.comm.tau);
+  return std::make_shared<comm::MessageGate>(MessageBlocks(s), 0.0, /*filter=*/false);
+}
+
+void WithholdAll(scenarios::VectorEnv& env) {
+  const size_t a = static_cast<size_t>(env.info().num_agents());
+  std::fill(env.delivery(), env.delivery() + env.num_envs() * a * a, 0);
+}
+
 std::vector<std::string> Columns(const Experiment& e) {
   std::vector<std::string> c = {"step", "update", "wall_seconds", "sps", "episodes", "return", "length"};
   for (const auto& m : e.scenario->info().metric_names) c.push_back(m);
   const bool learner = e.agent.algorithm != "random";
   if (learner)
     for (const char* m : {"policy_loss", "value_loss", "entropy", "kl", "bonus"}) c.push_back(m);
+  if (e.agent.comm.mode == "gate")
+    for (const char* m : {"comm_rate", "message_kl"}) c.push_back(m);
   for (const auto& es : e.eval_scenarios) {
     const std::string p = "eval/" + es.label + "/";
     c.push_back(p + "return");
     c.push_back(p + "length");
     if (learner) c.push_back(p + "kl");
+    if (MeasuresComm(e, es.scenario)) {
+      c.push_back(p + "comm_rate");
+      c.push_back(p + "message_kl");
+    }
     for (const auto& m : es.scenario->info().metric_names) c.push_back(p + m);
   }
   return c;
 }
 
 std::unique_ptr<agents::Trainer> MakeTrainer(const Experiment& e, uint64_t seed, scenarios::VectorEnv& env) {
+  if (e.agent.comm.mode == "off") WithholdAll(env);  // before the trainer's first Reset
   agents::EnvTensors io(env);
   torch::manual_seed(seed);
   agents::Policy policy(io.shape(), e.agent.network);
@@ -61,6 +88,8 @@ std::unique_ptr<agents::Trainer> MakeTrainer(const Experiment& e, uint64_t seed,
     o.common.seed = seed;
     t = std::make_unique<agents::Reinforce>(env, policy, o);
   }
+  if (e.agent.comm.mode == "gate")
+    t->SetGoalFilter(std::make_shared<comm::MessageGate>(MessageBlocks(e.scenario), e.agent.comm.tau));
   const auto& b = e.agent.bonus;
   if (b.type == "count") t->SetBonus(std::make_shared<agents::CountBonus>(b.beta));
   if (b.type == "infobot") t->SetBonus(agents::InfoBotBonus::FromCheckpoint(b.checkpoint, io.shape(), b.beta));
@@ -151,6 +180,7 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
     }
   } else {
     random = std::make_unique<RandomPolicy>(e.scenario->info(), SeedFor(seed, 1u << 30));
+    if (e.agent.comm.mode == "off") WithholdAll(*env);
     env->Reset();
   }
   MetricsWriter metrics(run_dir, columns, keep);
@@ -173,11 +203,14 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
       o.episodes = e.eval_episodes;
       o.greedy = e.eval_greedy;
       o.seed = eval_seed;
+      o.withhold_messages = e.agent.comm.mode == "off";
+      o.filter = EvalFilter(e, es.scenario);
       const agents::EvalResult r = agents::Evaluate(trainer->policy(), es.scenario, o);
       (*row)[prefix + "return"] = r.mean_return;
       (*row)[prefix + "length"] = r.mean_length;
       (*row)[prefix + "kl"] = r.mean_kl;
       for (const auto& [name, v] : r.metrics) (*row)[prefix + name] = v;
+      for (const auto& [name, v] : r.filter_stats) (*row)[prefix + name] = v;
     }
   };
   auto checkpoint = [&] {
@@ -204,6 +237,7 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
       row["entropy"] = st.entropy;
       row["kl"] = st.kl;
       row["bonus"] = st.bonus;
+      for (const auto& [name, v] : st.filter_stats) row[name] = v;
     } else {
       random->Act(*env);
       env->Step();
@@ -300,6 +334,8 @@ void EvalCheckpoint(const std::string& checkpoint, const std::string& scenario_t
   o.episodes = episodes;
   o.greedy = greedy;
   o.seed = SeedFor(seed, 9000);
+  o.withhold_messages = e.agent.comm.mode == "off";
+  o.filter = EvalFilter(e, s);
   const agents::EvalResult r = agents::Evaluate(trainer->policy(), s, o);
   out << "checkpoint " << checkpoint << " (" << e.name << "/" << e.variant << ", seed " << seed << ", update "
       << trainer->updates() << ", " << trainer->env_steps() << " env steps)\n";
@@ -307,6 +343,7 @@ void EvalCheckpoint(const std::string& checkpoint, const std::string& scenario_t
       << (greedy ? "greedy" : "stochastic") << "\n";
   out << "  return " << r.mean_return << ", length " << r.mean_length << ", kl " << r.mean_kl;
   for (const auto& [name, v] : r.metrics) out << ", " << name << " " << v;
+  for (const auto& [name, v] : r.filter_stats) out << ", " << name << " " << v;
   out << "\n";
 }
 

@@ -123,6 +123,15 @@ TEST_CASE("bad experiment files: one clear message each", "[experiment]") {
       // 29. a learning rate out of range
       {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"options": {"lr": 5}}})",
        "/agent/options/lr: expected a number in [1e-08, 1], got 5"},
+      // 30. the listener gate on a scenario without messages
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"comm": {"mode": "gate"}}})",
+       "/agent/comm/mode: the gate withholds messages received on the goal channel, and gridworld/tmaze's goal channel holds none"},
+      // 31. a gate threshold without the gate
+      {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"comm": {"tau": 0.1}}})",
+       "/agent/comm/tau: tau is the gate's threshold; it needs \"mode\": \"gate\""},
+      // 32. the gate with another trainer
+      {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"algorithm": "ppo", "comm": {"mode": "gate"}}})",
+       "/agent/comm/mode: the listener gate is implemented for \"a2c\" only"},
   };
   REQUIRE(table.size() >= 15);
   for (size_t i = 0; i < table.size(); ++i) {

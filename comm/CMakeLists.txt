@@ -1,0 +1,4 @@
+# Communication (LibTorch): the listener gate. Reuses the agents precompiled header.
+add_library(infobot_comm STATIC gate.cpp)
+target_link_libraries(infobot_comm PUBLIC infobot_agents)
+target_precompile_headers(infobot_comm REUSE_FROM infobot_agents)

@@ -1,0 +1,46 @@
+// comm/gate.h — the listener gate: a received message reaches the listener's policy only when it
+// would move the listener's action distribution by more than tau in KL; otherwise the listener
+// acts on its habit for that message (the block reads as zeros, as a withheld message does).
+//
+// For each listener row and each speaker block k of its goal channel (AgentSpec::message_blocks
+// blocks of equal size, the scenario's received utterances), the gate compares
+//     pi_k(a | s, m_k)  the policy with only message k
+//     pi_0(a | s)       the habit policy: the same policy with every message withheld (zeros),
+//                       which is how the listener acts when the gate withholds
+// (both with the bottleneck's mean latent) and keeps block k when KL(pi_k || pi_0) > tau. A policy
+// that ignores its messages has KL 0 for every message, so nothing is delivered for tau >= 0. A block of zeros (a silent speaker, or a message
+// the environment withheld) is not a message and is not counted. Statistics, per call of
+// TakeStats(): comm_rate = delivered / present messages, message_kl = mean KL(pi_k || pi_0) over
+// present messages (the gate's measure, also for tau = 0).
+// tau = 0 keeps every message with any effect at all; a large tau is the no-communication limit.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "agents/trainer.h"
+
+namespace infobot::comm {
+
+class MessageGate : public agents::GoalFilter {
+ public:
+  // filter = false measures without withholding (every present message is delivered): the
+  // message-vs-habit KL of a run that always communicates.
+  MessageGate(int blocks, double tau, bool filter = true);
+  torch::Tensor Apply(agents::PolicyImpl& policy, const torch::Tensor& obs, const torch::Tensor& goal,
+                      const torch::Tensor& hidden, bool count = true) override;
+  std::vector<std::string> StatNames() const override { return {"comm_rate", "message_kl"}; }
+  std::vector<double> TakeStats() override;
+
+  // The per-message KL(pi_k || pi_0) of the last Apply, [N, blocks] (for tests and analysis).
+  const torch::Tensor& last_kl() const { return last_kl_; }
+
+ private:
+  int blocks_;
+  double tau_;
+  bool filter_;
+  double delivered_ = 0, present_ = 0, kl_sum_ = 0;
+  torch::Tensor last_kl_;
+};
+
+}  // namespace infobot::comm
