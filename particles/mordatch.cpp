@@ -321,6 +321,11 @@ class MordatchEnv : public scenarios::Env {
       }
       float* msg = s.messages_in_obs ? o + s.msg_off : io.goal + i * s.goal_n;
       WriteMessages(said_, s.n, i, s.vocab, io.delivery, msg);
+      if (io.labels) {  // agent i's private goal (what its utterances should convey)
+        io.labels[3 * i] = g.type;
+        io.labels[3 * i + 1] = g.landmark >= 0 ? colour_[g.landmark] : -1;
+        io.labels[3 * i + 2] = g.landmark >= 0 ? shape_[g.landmark] : -1;
+      }
     }
   }
 
@@ -453,11 +458,17 @@ scenarios::ScenarioPtr MakeMordatch(const Params& p, const std::string& path) {
     a.discrete_actions = Space::MultiDiscrete(nvec);
     a.continuous_actions = spec->cont_n > 0 ? Space::Box({spec->cont_n}, -1.f, 1.f) : Space::Empty();
     a.message_blocks = spec->goal_n > 0 ? n - 1 : 0;
+    a.utterance_component = spec->move_continuous ? 0 : 1;
+    a.silent_symbol = spec->silence ? V : -1;
     info.agents.push_back(a);
   }
   info.max_episode_steps = static_cast<int>(p.Int("max_steps"));
   info.metric_names = {"physical_reward", "goto_part",     "lookat_part",   "nothing_part",
                        "goto_share",      "lookat_share",  "nothing_share", "utterance_rate"};
+  info.label_names = {"goal_type", "goal_colour", "goal_shape"};  // each agent's private goal
+  info.label_values = {{"goto", "lookat", "nothing"}, {}, {}};
+  for (int c = 0; c < C; ++c) info.label_values[1].push_back(ColourName(c));
+  for (int k = 0; k < S; ++k) info.label_values[2].push_back(ShapeName(k));
   info.goal_doc = spec->goal_n > 0 ? "the other agents' last utterances, one-hot each (zeros: silent or withheld)"
                                    : "none (utterances are in the observation)";
   return std::make_shared<Mordatch>(std::move(info), p);

@@ -160,6 +160,7 @@ class ReferenceEnv : public scenarios::Env {
       for (int c = 0; c < 3; ++c) o[8 + c] = kColour[target_[k]][c];
       float* m = spec_.messages_in_obs ? o + 11 : io.goal + k * spec_.vocab;
       WriteMessages(said_, kAgents, k, spec_.vocab, io.delivery, m);
+      if (io.labels) io.labels[k] = target_[k];  // what agent k should tell the other
     }
   }
 
@@ -207,10 +208,14 @@ scenarios::ScenarioPtr MakeReference(const Params& p, const std::string& path) {
     a.discrete_actions = continuous ? Space::MultiDiscrete({speak}) : Space::MultiDiscrete({5, speak});
     a.continuous_actions = continuous ? Space::Box({2}, -1.f, 1.f) : Space::Empty();
     a.message_blocks = in_obs ? 0 : 1;
+    a.utterance_component = continuous ? 0 : 1;
+    a.silent_symbol = p.Bool("silence") ? V : -1;
     info.agents.push_back(a);
   }
   info.max_episode_steps = static_cast<int>(p.Int("max_steps"));
   info.metric_names = {"final_distance", "mean_distance"};
+  info.label_names = {"target"};  // the landmark the OTHER agent must reach
+  info.label_values = {{"red", "green", "blue"}};
   info.goal_doc = in_obs ? "none (utterances are in the observation)" : "the other agent's last utterance, one-hot";
   return std::make_shared<Reference>(std::move(info), p);
 }

@@ -139,6 +139,10 @@ class SpeakerListenerEnv : public scenarios::Env {
     // The listener's goal slice starts at 0 (the speaker's goal is empty).
     float* m = spec_.messages_in_obs ? o + 8 : io.goal;
     WriteMessages(said_, 2, kListener, spec_.vocab, io.delivery, m);
+    if (io.labels) {
+      io.labels[kSpeaker] = goal_;
+      io.labels[kListener] = -1;
+    }
   }
 
   const SpeakerListener& spec_;
@@ -180,6 +184,8 @@ scenarios::ScenarioPtr MakeSpeakerListener(const Params& p, const std::string& p
   speaker.name = "speaker";
   speaker.observation = Space::Box({3}, 0.f, 1.f);
   speaker.discrete_actions = Space::MultiDiscrete({V + (p.Bool("silence") ? 1 : 0)});
+  speaker.utterance_component = 0;
+  speaker.silent_symbol = p.Bool("silence") ? V : -1;
   AgentSpec listener;
   listener.name = "listener";
   listener.observation = Space::Box({8 + (in_obs ? V : 0)});
@@ -190,6 +196,8 @@ scenarios::ScenarioPtr MakeSpeakerListener(const Params& p, const std::string& p
   info.agents = {speaker, listener};
   info.max_episode_steps = static_cast<int>(p.Int("max_steps"));
   info.metric_names = {"final_distance", "mean_distance"};
+  info.label_names = {"goal"};  // the speaker's: the goal landmark
+  info.label_values = {{"red", "green", "blue"}};
   info.goal_doc = in_obs ? "none (the utterance is in the listener's observation)"
                          : "listener: the speaker's last utterance, one-hot; speaker: none";
   return std::make_shared<SpeakerListener>(std::move(info), p);

@@ -46,6 +46,10 @@ struct EnvIO {
   float* goal = nullptr;     // [sum of goal sizes]
   float* reward = nullptr;   // [num_agents]
   float* metrics = nullptr;  // [metric_names.size()]: the current episode's values so far
+  // [num_agents][label_names.size()]: facts about each agent's current state for analysis (what a
+  // speaker's private goal is, for the grounding of its utterances); -1 = not applicable. May be
+  // nullptr (a caller that does not analyse): scenarios then skip writing them.
+  int32_t* labels = nullptr;
 };
 
 struct ScenarioInfo {
@@ -54,6 +58,10 @@ struct ScenarioInfo {
   int max_episode_steps = 0;              // truncation limit (the VectorEnv applies it)
   std::vector<std::string> metric_names;  // per-episode metrics, e.g. "success"
   std::string goal_doc;                   // what the goal channel holds, one line
+  // Categorical labels per agent and step (EnvIO::labels), with the names of their values, e.g.
+  // "goal_colour" with {"red", "green", "blue"}. Empty for scenarios without any.
+  std::vector<std::string> label_names;
+  std::vector<std::vector<std::string>> label_values;
 
   int num_agents() const { return static_cast<int>(agents.size()); }
   // Offsets of agent a's slice within an instance row, and the row sizes.

@@ -55,6 +55,10 @@ struct AgentSpec {
   // one per speaker (in agent order, skipping this agent). A listener gate (comm/gate.h) withholds
   // blocks; 0 means the goal channel is not messages.
   int message_blocks = 0;
+  // The discrete action component that is an utterance (-1: the agent does not speak), and the
+  // symbol of that component that means silence (-1: none).
+  int utterance_component = -1;
+  int silent_symbol = -1;
 };
 
 }  // namespace infobot::scenarios

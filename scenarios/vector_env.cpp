@@ -19,6 +19,7 @@ VectorEnv::VectorEnv(ScenarioPtr scenario, int num_envs, uint64_t seed, int firs
   cont_n_ = in.continuous_size();
   agents_n_ = in.num_agents();
   metric_n_ = static_cast<int>(in.metric_names.size());
+  label_n_ = static_cast<int>(in.label_names.size());
   const size_t B = static_cast<size_t>(num_envs_);
   for (int i = 0; i < num_envs_; ++i)
     envs_.push_back(scenario_->MakeEnv(SeedFor(seed, static_cast<uint64_t>(first_index + i))));
@@ -39,6 +40,7 @@ VectorEnv::VectorEnv(ScenarioPtr scenario, int num_envs, uint64_t seed, int firs
   episode_metrics_.assign(B * metric_n_, 0.f);
   elapsed_.assign(B, 0);
   episode_length_.assign(B, 0);
+  labels_.assign(B * agents_n_ * label_n_, -1);
 }
 
 EnvIO VectorEnv::IO(int i) {
@@ -50,6 +52,7 @@ EnvIO VectorEnv::IO(int i) {
   io.goal = goal_.data() + static_cast<size_t>(i) * goal_n_;
   io.reward = reward_.data() + static_cast<size_t>(i) * agents_n_;
   io.metrics = metrics_.data() + static_cast<size_t>(i) * metric_n_;
+  io.labels = label_n_ > 0 ? labels_.data() + static_cast<size_t>(i) * agents_n_ * label_n_ : nullptr;
   return io;
 }
 
@@ -140,6 +143,7 @@ std::vector<uint8_t> VectorEnv::SaveState() const {
   PutVec(w, running_return_);
   PutVec(w, metrics_);
   PutVec(w, elapsed_);
+  PutVec(w, labels_);
   return w.bytes;
 }
 
@@ -153,6 +157,7 @@ void VectorEnv::LoadState(const std::vector<uint8_t>& bytes) {
   GetVec(r, running_return_);
   GetVec(r, metrics_);
   GetVec(r, elapsed_);
+  GetVec(r, labels_);
   if (!r.done()) throw RuntimeError("environment state is longer than this scenario's (a checkpoint of another scenario?)");
 }
 

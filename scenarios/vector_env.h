@@ -51,6 +51,7 @@ class VectorEnv {
   const int32_t* episode_length() const { return episode_length_.data(); }
   const float* episode_metrics() const { return episode_metrics_.data(); }  // [B][metrics]
   const int32_t* elapsed_steps() const { return elapsed_.data(); }         // steps into the current episode
+  const int32_t* labels() const { return labels_.data(); }  // [B][agents][labels] of the current state
 
   // Every instance's state and the batch's own buffers, for checkpoints; LoadState continues the
   // exact trajectory. A state from another scenario or batch size is a RuntimeError.
@@ -73,7 +74,8 @@ class VectorEnv {
   std::vector<float> obs_, goal_, final_obs_, final_goal_, reward_;
   std::vector<uint8_t> terminated_, truncated_, episode_done_;
   std::vector<float> running_return_, episode_return_, metrics_, episode_metrics_;
-  std::vector<int32_t> elapsed_, episode_length_;
+  std::vector<int32_t> elapsed_, episode_length_, labels_;
+  int label_n_ = 0;
 };
 
 }  // namespace infobot::scenarios

@@ -42,6 +42,13 @@ std::shared_ptr<agents::GoalFilter> EvalFilter(const Experiment& e, const scenar
   return std::make_shared<comm::MessageGate>(MessageBlocks(s), 0.0, /*filter=*/false);
 }
 
+bool AnalysesUtterances(const Experiment& e, const scenarios::ScenarioPtr& s) {
+  if (e.agent.algorithm == "random" || s->info().label_names.empty()) return false;
+  for (const auto& a : s->info().agents)
+    if (a.utterance_component >= 0) return true;
+  return false;
+}
+
 void WithholdAll(scenarios::VectorEnv& env) {
   const size_t a = static_cast<size_t>(env.info().num_agents());
   std::fill(env.delivery(), env.delivery() + env.num_envs() * a * a, 0);
@@ -63,6 +70,10 @@ std::vector<std::string> Columns(const Experiment& e) {
     if (MeasuresComm(e, es.scenario)) {
       c.push_back(p + "comm_rate");
       c.push_back(p + "message_kl");
+    }
+    if (AnalysesUtterances(e, es.scenario)) {
+      c.push_back(p + "utterance_entropy");
+      for (const auto& l : es.scenario->info().label_names) c.push_back(p + "mi_" + l);
     }
     for (const auto& m : es.scenario->info().metric_names) c.push_back(p + m);
   }
@@ -190,7 +201,9 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
   int64_t random_episodes = 0;
   const size_t M = e.scenario->info().metric_names.size();
 
+  std::string grounding;  // the last evaluation's grounding tables (grounding.md at the end)
   auto evaluate = [&](Json* row) {
+    grounding.clear();
     for (size_t k = 0; k < e.eval_scenarios.size(); ++k) {
       const auto& es = e.eval_scenarios[k];
       const std::string prefix = "eval/" + es.label + "/";
@@ -211,6 +224,13 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
       (*row)[prefix + "kl"] = r.mean_kl;
       for (const auto& [name, v] : r.metrics) (*row)[prefix + name] = v;
       for (const auto& [name, v] : r.filter_stats) (*row)[prefix + name] = v;
+      if (!r.utterances.empty()) {
+        (*row)[prefix + "utterance_entropy"] = r.utterances.Entropy();
+        for (size_t l = 0; l < r.utterances.label_names.size(); ++l)
+          (*row)[prefix + "mi_" + r.utterances.label_names[l]] = r.utterances.MutualInformation(l);
+        grounding += "## " + es.label + " (" + es.scenario->info().name + ", " + std::to_string(e.eval_episodes) +
+                     " episodes at step " + std::to_string(steps) + ")\n\n" + r.utterances.GroundingTable() + "\n";
+      }
     }
   };
   auto checkpoint = [&] {
@@ -298,6 +318,9 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
              << (row.contains("return") ? row["return"].get<double>() : std::nan("")) << std::endl;
     if (last || Crossed(before, steps, e.checkpoint_every)) checkpoint();
   }
+  if (!grounding.empty())
+    WriteFileAtomic((fs::path(run_dir) / "grounding.md").string(),
+                    "# Grounding: each symbol's most frequent speaker label, P(label | symbol)\n\n" + grounding);
   WriteSummary(run_dir, "complete", steps, updates, wall(), last_row);
   return 0;
 }

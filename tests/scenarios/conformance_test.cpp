@@ -78,6 +78,7 @@ TEST_CASE("conformance: every registered scenario", "[conformance]") {
       REQUIRE(in.name == name);
       REQUIRE(in.num_agents() >= 1);
       REQUIRE(in.max_episode_steps >= 1);
+      REQUIRE(in.label_values.size() == in.label_names.size());
       for (const auto& a : in.agents) {
         REQUIRE(a.observation.kind() == Space::Kind::kBox);
         REQUIRE(a.goal.kind() == Space::Kind::kBox);
@@ -104,6 +105,11 @@ TEST_CASE("conformance: every registered scenario", "[conformance]") {
               REQUIRE(spec.observation.Contains(o));
               REQUIRE(spec.goal.Contains(g));
               REQUIRE(std::isfinite(env.reward()[i * in.num_agents() + a]));
+              for (size_t l = 0; l < in.label_names.size(); ++l) {
+                const int32_t v = env.labels()[(static_cast<size_t>(i) * in.num_agents() + a) * in.label_names.size() + l];
+                REQUIRE(v >= -1);
+                REQUIRE(v < static_cast<int32_t>(in.label_values[l].size()));
+              }
             }
             ++expected_elapsed[i];
             REQUIRE_FALSE((env.terminated()[i] && env.truncated()[i]));
