@@ -119,11 +119,7 @@ UpdateStats A2C::Update() {
   stats.value_loss = value_loss.item<double>();
   stats.entropy = entropy.item<double>();
   stats.kl = kl.item<double>();
-  if (filter_) {
-    const auto names = filter_->StatNames();
-    const auto values = filter_->TakeStats();
-    for (size_t k = 0; k < names.size(); ++k) stats.filter_stats.emplace_back(names[k], values[k]);
-  }
+  if (filter_) stats.filter_stats = filter_->TakeNamedStats();
   return Finish(stats);
 }
 

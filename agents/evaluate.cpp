@@ -172,11 +172,7 @@ EvalResult Evaluate(Policy policy, const scenarios::ScenarioPtr& scenario, const
     }
   }
   INFOBOT_CHECK(r.episodes == o.episodes);
-  if (o.filter) {
-    const auto names = o.filter->StatNames();
-    const auto values = o.filter->TakeStats();
-    for (size_t k = 0; k < names.size(); ++k) r.filter_stats.emplace_back(names[k], values[k]);
-  }
+  if (o.filter) r.filter_stats = o.filter->TakeNamedStats();
   r.mean_return = ret / r.episodes;
   r.mean_length = len / r.episodes;
   r.mean_kl = kl_count > 0 ? kl_sum / static_cast<double>(kl_count) : 0.0;

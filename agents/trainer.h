@@ -64,6 +64,14 @@ class GoalFilter {
   // The statistics' names (fixed), and their values since the last call (then reset).
   virtual std::vector<std::string> StatNames() const = 0;
   virtual std::vector<double> TakeStats() = 0;
+  // TakeStats() paired with StatNames().
+  std::vector<std::pair<std::string, double>> TakeNamedStats() {
+    const auto names = StatNames();
+    const auto values = TakeStats();
+    std::vector<std::pair<std::string, double>> out;
+    for (size_t k = 0; k < names.size(); ++k) out.emplace_back(names[k], values[k]);
+    return out;
+  }
 };
 
 // Tensors <-> VectorEnv buffers, rows = instance-major, agent-minor.
