@@ -1,6 +1,13 @@
-# Grid scenarios. No LibTorch. Scenarios register themselves statically, so consumers link this
-# library whole (see infobot_link_scenarios in scenarios/runner/CMakeLists.txt).
+# Grid scenarios: the MiniGrid core and its levels, the MiniPacMan maze, the tmaze. No LibTorch.
+# Scenarios register themselves statically, so consumers link this library whole (see
+# infobot_link_scenarios in scenarios/runner/CMakeLists.txt).
 add_library(infobot_gridworld STATIC
+  minigrid.cpp
+  grid_env.cpp
+  multiroom.cpp
+  findobj.cpp
+  ascii.cpp
+  pacman.cpp
   tmaze.cpp
 )
-target_link_libraries(infobot_gridworld PUBLIC infobot_scenarios)
+target_link_libraries(infobot_gridworld PUBLIC infobot_scenarios infobot_render)

@@ -2,6 +2,10 @@
 #include "gridworld/tmaze.h"
 
 #include <algorithm>
+#include <string>
+
+#include "gridworld/grid_env.h"
+#include "render/canvas.h"
 
 namespace infobot::gridworld {
 
@@ -120,6 +124,21 @@ class TMazeEnv : public scenarios::Env {
     }
   }
 
+  // The maze on a (2A + 1) x (C + 1) grid: the goal end green, the other end grey.
+  void DrawMaze(render::Canvas& cv) const {
+    const int W = 2 * spec_.arm_ + 1, H = spec_.corridor_ + 1;
+    cv.SetView(0, 0, W, H + 0.8);
+    cv.Clear({0, 0, 0});
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        Cell c;
+        if (spec_.CellIndex(x, y) < 0) c = MakeWall();
+        else if (y == 0 && x == (side_ == 0 ? 0 : 2 * spec_.arm_)) c = MakeGoal();
+        else if (y == 0 && (x == 0 || x == 2 * spec_.arm_)) c = MakeFloor();
+        gridworld::DrawCell(cv, c, x, y, H);
+      }
+  }
+
   void SaveState(scenarios::StateWriter& w) const override {
     w.Put(x_);
     w.Put(y_);
@@ -135,6 +154,29 @@ class TMazeEnv : public scenarios::Env {
   // The agent's cell (for decision-state maps and tests).
   int x() const { return x_; }
   int y() const { return y_; }
+
+  bool AgentCell(int agent, int* x, int* y) const override {
+    if (agent != 0) return false;
+    *x = x_;
+    *y = y_;
+    return true;
+  }
+  std::string CellLabel(int x, int y) const override {
+    if (spec_.CellIndex(x, y) < 0) return "wall";
+    if (spec_.IsJunction(x, y)) return "junction";
+    if (y == 0 && (x == 0 || x == 2 * spec_.arm_)) return "end";
+    return y == 0 ? "arm" : "corridor";
+  }
+  bool Render(render::Canvas& cv) const override {
+    DrawMaze(cv);
+    gridworld::DrawAgent(cv, x_, y_, 3, spec_.corridor_ + 1);
+    return true;
+  }
+  bool RenderCellMap(render::Canvas& cv, const scenarios::CellMap& map) const override {
+    DrawMaze(cv);
+    gridworld::DrawCellMapOverlay(cv, map, spec_.corridor_ + 1);
+    return true;
+  }
 
  private:
   const TMaze& spec_;

@@ -26,6 +26,7 @@ std::string ParamDef::TypeName() const {
     case ParamType::kFloat: return "float";
     case ParamType::kBool: return "bool";
     case ParamType::kChoice: return "choice";
+    case ParamType::kString: return "string";
   }
   return "?";
 }
@@ -40,6 +41,7 @@ std::string ParamDef::RangeText() const {
       for (size_t i = 0; i < choices.size(); ++i) s += (i ? " | " : "") + choices[i];
       return s;
     }
+    case ParamType::kString: return "text";
   }
   return "";
 }
@@ -105,6 +107,15 @@ ParamTable& ParamTable::Choice(const std::string& name, const std::string& def, 
   return Add(std::move(d));
 }
 
+ParamTable& ParamTable::String(const std::string& name, const std::string& def, const std::string& doc) {
+  ParamDef d;
+  d.name = name;
+  d.type = ParamType::kString;
+  d.default_value = def;
+  d.doc = doc;
+  return Add(std::move(d));
+}
+
 Params ParamTable::Resolve(const Json& overrides, const std::string& path) const {
   Json out = Json::object();
   const Json empty = Json::object();
@@ -122,6 +133,7 @@ Params ParamTable::Resolve(const Json& overrides, const std::string& path) const
       case ParamType::kFloat: out[d.name] = ReadFloat(*v, p, d.min, d.max); break;
       case ParamType::kBool: out[d.name] = ReadBool(*v, p); break;
       case ParamType::kChoice: out[d.name] = ReadChoice(*v, p, d.choices); break;
+      case ParamType::kString: out[d.name] = ReadString(*v, p); break;
     }
   }
   reader.Finish();

@@ -14,7 +14,7 @@
 
 namespace infobot::scenarios {
 
-enum class ParamType { kInt, kFloat, kBool, kChoice };
+enum class ParamType { kInt, kFloat, kBool, kChoice, kString };
 
 struct ParamDef {
   std::string name;
@@ -25,7 +25,7 @@ struct ParamDef {
   std::vector<std::string> choices;  // kChoice
   std::string doc;
 
-  std::string TypeName() const;   // "int", "float", "bool", "choice"
+  std::string TypeName() const;   // "int", "float", "bool", "choice", "string"
   std::string RangeText() const;  // "[1, 16]", "\"a\" | \"b\"", ""
 };
 
@@ -52,6 +52,8 @@ class ParamTable {
   ParamTable& Bool(const std::string& name, bool def, const std::string& doc);
   ParamTable& Choice(const std::string& name, const std::string& def, std::vector<std::string> choices,
                      const std::string& doc);
+  // Free text (an ASCII map, a file name); the scenario checks its content.
+  ParamTable& String(const std::string& name, const std::string& def, const std::string& doc);
 
   // Validates `overrides` (a JSON object, or null for "all defaults") found at JSON pointer `path`.
   Params Resolve(const Json& overrides, const std::string& path) const;

@@ -2,8 +2,16 @@
 #include "scenarios/scenario.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace infobot::scenarios {
+
+double CellMap::Max() const {
+  double m = NAN;
+  for (double v : value)
+    if (!std::isnan(v) && (std::isnan(m) || v > m)) m = v;
+  return m;
+}
 
 int ScenarioInfo::obs_offset(int a) const {
   int off = 0;

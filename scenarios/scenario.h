@@ -58,6 +58,9 @@ struct ScenarioInfo {
   int max_episode_steps = 0;              // truncation limit (the VectorEnv applies it)
   std::vector<std::string> metric_names;  // per-episode metrics, e.g. "success"
   std::string goal_doc;                   // what the goal channel holds, one line
+  // True when instances ignore their seed (a fixed level and start): every seed gives the same
+  // trajectory for the same actions. The conformance suite checks either way.
+  bool deterministic = false;
   // Categorical labels per agent and step (EnvIO::labels), with the names of their values, e.g.
   // "goal_colour" with {"red", "green", "blue"}. Empty for scenarios without any.
   std::vector<std::string> label_names;
@@ -115,6 +118,14 @@ class StateReader {
   size_t size_, pos_ = 0;
 };
 
+// Values over the cells of a level, row after row (value[y * width + x]); NaN = no data.
+struct CellMap {
+  int width = 0, height = 0;
+  std::vector<double> value;
+  std::string title;  // drawn above the map, e.g. "mean KL (nats)"
+  double Max() const;
+};
+
 class Env {
  public:
   virtual ~Env() = default;
@@ -131,6 +142,23 @@ class Env {
   // renderer. Scenarios that draw link infobot_render.
   virtual bool Render(render::Canvas& canvas) const {
     (void)canvas;
+    return false;
+  }
+  // Cell-based scenarios (the grids) expose where an agent stands, what a cell is, and draw a
+  // per-cell map over the level, for decision-state heatmaps (`infobot heatmap`). The defaults say
+  // "not a cell world".
+  virtual bool AgentCell(int agent, int* x, int* y) const {
+    (void)agent, (void)x, (void)y;
+    return false;
+  }
+  // A short name for what cell (x, y) is in the current level: "junction", "door", "corridor"...
+  virtual std::string CellLabel(int x, int y) const {
+    (void)x, (void)y;
+    return "";
+  }
+  // Draws the current level with `map` over it (values per cell, NaN where there is none).
+  virtual bool RenderCellMap(render::Canvas& canvas, const CellMap& map) const {
+    (void)canvas, (void)map;
     return false;
   }
 

@@ -16,6 +16,8 @@ add_executable(infobot_core_tests
   scenarios/experiment_test.cpp
   scenarios/report_test.cpp
   gridworld/tmaze_test.cpp
+  gridworld/minigrid_test.cpp
+  gridworld/generators_test.cpp
   particles/world_test.cpp
   particles/reference_test.cpp
   particles/mordatch_test.cpp

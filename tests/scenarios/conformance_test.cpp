@@ -133,7 +133,10 @@ TEST_CASE("conformance: every registered scenario", "[conformance]") {
       SECTION("same seed, same trajectory; different seeds differ") {
         std::vector<uint64_t> a, b, c;
         CHECK(Rollout(s, 4, 1, 0, 500, &a) == Rollout(s, 4, 1, 0, 500, &b));
-        CHECK(Rollout(s, 4, 1, 0, 500, &a) != Rollout(s, 4, 2, 0, 500, &c));
+        if (in.deterministic)
+          CHECK(Rollout(s, 4, 1, 0, 500, &a) == Rollout(s, 4, 2, 0, 500, &c));
+        else
+          CHECK(Rollout(s, 4, 1, 0, 500, &a) != Rollout(s, 4, 2, 0, 500, &c));
       }
 
       SECTION("a batch of B instances equals B single instances") {
