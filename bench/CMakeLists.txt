@@ -10,3 +10,9 @@ add_executable(infobot_bench_particles particles_bench.cpp ${PROJECT_SOURCE_DIR}
 target_link_libraries(infobot_bench_particles PRIVATE infobot_scenarios infobot_flags box2d::box2d)
 infobot_link_scenarios(infobot_bench_particles)
 set_target_properties(infobot_bench_particles PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The grids: no LibTorch, allocations counted like the particle bench.
+add_executable(infobot_bench_grid grid_bench.cpp ${PROJECT_SOURCE_DIR}/tests/alloc_counter.cpp)
+target_link_libraries(infobot_bench_grid PRIVATE infobot_scenarios infobot_flags)
+infobot_link_scenarios(infobot_bench_grid)
+set_target_properties(infobot_bench_grid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

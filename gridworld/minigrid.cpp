@@ -96,36 +96,49 @@ void ComputeView(const MiniGrid& m, int V, bool see_through_walls, Cell* view, u
   // Equivalent to Grid.slice(get_view_exts) followed by (agent_dir + 1) rotate_left()s: view cell
   // (i, j) lies V-1-j cells ahead and i-V/2 cells to the right (pinned against a transcription of
   // the slice-and-rotate in the tests).
-  for (int j = 0; j < V; ++j) {
-    const int ahead = V - 1 - j;
-    for (int i = 0; i < V; ++i) {
-      const int side = i - half;
-      view[j * V + i] = m.grid.Get(m.agent_x + fx * ahead + rx * side, m.agent_y + fy * ahead + ry * side);
+  const int W = m.grid.width();
+  const int x00 = m.agent_x + fx * (V - 1) - rx * half, y00 = m.agent_y + fy * (V - 1) - ry * half;  // view (0, 0)
+  const int x11 = m.agent_x + rx * half, y11 = m.agent_y + ry * half;                            // view (V-1, V-1)
+  if (m.grid.Inside(x00, y00) && m.grid.Inside(x11, y11)) {
+    // The whole view is inside the grid: walk it with index strides, no bounds checks.
+    const Cell* cells = m.grid.cells().data();
+    const int step_i = ry * W + rx, step_j = -(fy * W + fx);
+    const Cell* row = cells + y00 * W + x00;
+    for (int j = 0; j < V; ++j, row += step_j) {
+      const Cell* c = row;
+      for (int i = 0; i < V; ++i, c += step_i) view[j * V + i] = *c;
+    }
+  } else {
+    for (int j = 0; j < V; ++j) {
+      const int ahead = V - 1 - j;
+      for (int i = 0; i < V; ++i) {
+        const int side = i - half;
+        view[j * V + i] = m.grid.Get(m.agent_x + fx * ahead + rx * side, m.agent_y + fy * ahead + ry * side);
+      }
     }
   }
   if (see_through_walls) {
     std::fill(mask, mask + V * V, uint8_t{1});
   } else {
     // Grid.process_vis: sweep rows away from the agent; light spreads to the right, then to the
-    // left, and one row up, only out of transparent cells.
+    // left, and one row up, only out of transparent cells. (Two branch-free versions, with row bit
+    // sets and with the light carried in a register, both measured slower: in real levels these
+    // branches predict well.)
     std::fill(mask, mask + V * V, uint8_t{0});
     mask[(V - 1) * V + half] = 1;
     for (int j = V - 1; j >= 0; --j) {
+      uint8_t* mr = mask + j * V;
+      uint8_t* up = j > 0 ? mr - V : nullptr;
+      const Cell* vr = view + j * V;
       for (int i = 0; i < V - 1; ++i) {
-        if (!mask[j * V + i] || !SeeBehind(view[j * V + i])) continue;
-        mask[j * V + i + 1] = 1;
-        if (j > 0) {
-          mask[(j - 1) * V + i + 1] = 1;
-          mask[(j - 1) * V + i] = 1;
-        }
+        if (!mr[i] || !SeeBehind(vr[i])) continue;
+        mr[i + 1] = 1;
+        if (up) up[i + 1] = up[i] = 1;
       }
       for (int i = V - 1; i > 0; --i) {
-        if (!mask[j * V + i] || !SeeBehind(view[j * V + i])) continue;
-        mask[j * V + i - 1] = 1;
-        if (j > 0) {
-          mask[(j - 1) * V + i - 1] = 1;
-          mask[(j - 1) * V + i] = 1;
-        }
+        if (!mr[i] || !SeeBehind(vr[i])) continue;
+        mr[i - 1] = 1;
+        if (up) up[i - 1] = up[i] = 1;
       }
     }
   }
@@ -136,6 +149,18 @@ int ChannelsPerCell(Encoding e) { return e == Encoding::kIds ? 3 : kNumObjectIds
 
 void EncodeCells(const Cell* cells, const uint8_t* mask, int V, Encoding e, float* out) {
   const int C = ChannelsPerCell(e);
+  if (e == Encoding::kIds) {
+    for (int i = 0; i < V; ++i)
+      for (int j = 0; j < V; ++j) {
+        float* o = out + (i * V + j) * 3;
+        const Cell c = cells[j * V + i];
+        const bool seen = mask[j * V + i] != 0;
+        o[0] = seen ? c.type : 0.f;
+        o[1] = seen ? c.color : 0.f;
+        o[2] = seen ? c.state : 0.f;
+      }
+    return;
+  }
   std::fill(out, out + V * V * C, 0.f);
   for (int i = 0; i < V; ++i) {
     for (int j = 0; j < V; ++j) {

@@ -43,15 +43,16 @@ struct Cell {
   uint8_t type = kEmpty;
   uint8_t color = 0;
   uint8_t state = 0;  // doors only: DoorState
+  uint8_t pad = 0;    // keeps a cell 4 bytes (one load); always 0
   bool operator==(const Cell& o) const { return type == o.type && color == o.color && state == o.state; }
   bool operator!=(const Cell& o) const { return !(*this == o); }
 };
-inline Cell MakeWall() { return {kWall, kGrey, 0}; }
-inline Cell MakeGoal() { return {kGoal, kGreen, 0}; }
-inline Cell MakeLava() { return {kLava, kRed, 0}; }
-inline Cell MakeFloor() { return {kFloor, kBlue, 0}; }
-inline Cell MakeDoor(uint8_t color, uint8_t state) { return {kDoor, color, state}; }
-inline Cell MakeObject(uint8_t type, uint8_t color) { return {type, color, 0}; }
+inline Cell MakeWall() { return {kWall, kGrey, 0, 0}; }
+inline Cell MakeGoal() { return {kGoal, kGreen, 0, 0}; }
+inline Cell MakeLava() { return {kLava, kRed, 0, 0}; }
+inline Cell MakeFloor() { return {kFloor, kBlue, 0, 0}; }
+inline Cell MakeDoor(uint8_t color, uint8_t state) { return {kDoor, color, state, 0}; }
+inline Cell MakeObject(uint8_t type, uint8_t color) { return {type, color, 0, 0}; }
 
 // WorldObj.see_behind: walls and closed or locked doors are opaque.
 inline bool SeeBehind(const Cell& c) { return !(c.type == kWall || (c.type == kDoor && c.state != kDoorOpen)); }
