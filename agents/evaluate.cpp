@@ -128,6 +128,12 @@ EvalResult Evaluate(Policy policy, const scenarios::ScenarioPtr& scenario, const
     auto out = policy->forward(obs, goal, hidden, eps, /*with_value=*/false);
     kl_sum += out.kl.sum().item<double>();
     kl_count += rows;
+    if (o.observe) {
+      const auto kl = out.kl.to(torch::kFloat32).contiguous();
+      const float* k = kl.data_ptr<float>();
+      for (int i = 0; i < B; ++i)
+        if (count[i] < target[i]) o.observe(i, count[i], env.env(i), k + static_cast<size_t>(i) * agents);
+    }
     torch::Tensor d, c;
     if (o.greedy)
       out.dist.Mode(&d, &c);

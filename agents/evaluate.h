@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -22,6 +23,10 @@ struct EvalOptions {
   uint64_t seed = 0;
   bool withhold_messages = false;       // the delivery mask all zeros (communication "off")
   std::shared_ptr<GoalFilter> filter;   // e.g. the listener gate (a fresh one per evaluation)
+  // Called before every counted step of instance i (its `episode`-th episode, from 0) with the
+  // instance's environment and the bottleneck KL of each of its agents in that state; for
+  // decision-state maps (`infobot heatmap`).
+  std::function<void(int instance, int episode, const scenarios::Env& env, const float* kl)> observe;
 };
 
 // Utterances against the speakers' labels (ScenarioInfo::label_names, e.g. a Mordatch speaker's

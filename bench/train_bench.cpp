@@ -2,7 +2,7 @@
 // 3x128, bottleneck z 16), 16 envs, 5-step rollouts, one LibTorch/OpenBLAS thread.
 // Prints env-steps/s, updates/s and the split of an update into environment, forward (rollout
 // inference, returns, loss) and backward + optimiser.
-//   build/infobot_bench_train [scenario] [updates]
+//   build/infobot_bench_train [scenario] [updates] [scenario params as JSON]
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   const std::string name = argc > 1 ? argv[1] : "gridworld/tmaze";
   const int updates = argc > 2 ? std::atoi(argv[2]) : 2000;
   try {
-    auto s = scenarios::MakeScenario(name);
+    auto s = scenarios::MakeScenario(name, argc > 3 ? Json::parse(argv[3]) : Json());
     scenarios::VectorEnv env(s, 16, 0);
     torch::manual_seed(0);
     agents::Policy policy(agents::EnvTensors(env).shape(), agents::NetworkOptions{});
@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
     }
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double steps = static_cast<double>(a2c.env_steps() - steps0);
-    std::printf("a2c %s: 16 envs x 5 steps, %d updates in %.2f s\n", name.c_str(), updates, total);
+    std::printf("a2c %s %s: 16 envs x 5 steps, %d updates in %.2f s\n", name.c_str(), s->params().ToJson().dump().c_str(),
+                updates, total);
     std::printf("  %.0f env-steps/s, %.1f updates/s\n", steps / total, updates / total);
     std::printf("  split: env %.1f%%, forward %.1f%%, backward+optimiser %.1f%%, other %.1f%%\n", 100 * env_s / total,
                 100 * fwd_s / total, 100 * bwd_s / total, 100 * (total - env_s - fwd_s - bwd_s) / total);

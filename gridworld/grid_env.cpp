@@ -300,6 +300,11 @@ void DrawCellMapOverlay(render::Canvas& cv, const scenarios::CellMap& map, int h
       // white (0) -> yellow -> red (the maximum)
       const render::Rgb c{1.0, 1.0 - 0.85 * t, t < 0.5 ? 1.0 - 2 * t : 0.0};
       cv.Rect(x + 0.04, h - 1 - y + 0.04, x + 0.96, h - y - 0.04, c, 0.8);
+      if (cv.scale() >= 40) {  // cells large enough to carry their number
+        char num[32];
+        std::snprintf(num, sizeof num, "%.3g", v);
+        cv.Text(x + 0.5, h - 1 - y + 0.5, num, std::min(14.0, cv.scale() / 4), {0, 0, 0});
+      }
     }
   char line[160];
   std::snprintf(line, sizeof line, "%s  (max %.3g)", map.title.c_str(), std::isnan(top) ? 0.0 : top);
@@ -308,7 +313,14 @@ void DrawCellMapOverlay(render::Canvas& cv, const scenarios::CellMap& map, int h
 
 void GridEnv::DrawLevel(render::Canvas& cv, bool shade_view) const {
   const int W = m_.grid.width(), H = m_.grid.height();
-  cv.SetView(0, 0, W, H + 0.8);  // room above for a title line
+  // Frame the cells that hold something (a MultiRoom level fills a corner of its 25x25 grid),
+  // with room above for a title line.
+  int x0 = W, y0 = H, x1 = -1, y1 = -1;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x)
+      if (m_.grid.Get(x, y).type != kEmpty) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  if (x1 < 0) x0 = y0 = 0, x1 = W - 1, y1 = H - 1;
+  cv.SetView(x0, H - 1 - y1, x1 + 1, H - y0 + 0.8);
   cv.Clear({0, 0, 0});
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) DrawCell(cv, m_.grid.Get(x, y), x, y, H);

@@ -14,6 +14,7 @@ add_library(infobot_runner STATIC
   experiment.cpp
   random_policy.cpp
   render_run.cpp
+  heatmap.cpp
   run_files.cpp
   report.cpp
   launcher.cpp

@@ -5,6 +5,7 @@
 //   infobot run FILE [...]           run the experiment: variants x seeds, in parallel, with report
 //   infobot eval CHECKPOINT [...]    evaluate a trained checkpoint (on its scenario or another)
 //   infobot render TARGET [...]      PNG frames and a GIF of episodes (scenario name or JSON file)
+//   infobot heatmap CHECKPOINT [...] decision-state maps of a trained grid agent (KL and visits per cell)
 //   infobot report EXPERIMENT_DIR    the comparison table (Markdown, CSV) and learning curves
 //   infobot train RUN_DIR [--resume] one run (what `run` starts per job; usable by hand)
 //
@@ -122,6 +123,21 @@ int main(int argc, char** argv) {
   render->add_flag("--no-png", no_png, "write the GIF only");
   render->add_flag("--force", ro.force, "overwrite an earlier render in the output folder");
 
+  auto* heatmap = app.add_subcommand("heatmap", "per-cell mean KL and visits of a trained agent on a grid scenario");
+  std::string heat_ckpt, heat_scenario;
+  std::vector<std::string> heat_params;
+  int heat_episodes = 200;
+  bool heat_greedy = false;
+  infobot::runner::HeatmapOptions ho;
+  heatmap->add_option("CHECKPOINT", heat_ckpt, "runs/.../checkpoints/latest.pt")->required();
+  heatmap->add_option("--scenario", heat_scenario, "a scenario name or JSON file (default: the run's own scenario)");
+  heatmap->add_option("--param,-p", heat_params, "scenario parameter override name=value (repeatable)");
+  heatmap->add_option("--episodes", heat_episodes, "episodes")->check(CLI::Range(1, 1000000));
+  heatmap->add_flag("--greedy", heat_greedy, "mode actions and the bottleneck's mean (default: sample, as in training)");
+  heatmap->add_option("--out", ho.out_dir, "output folder (default <run>/heatmap)");
+  heatmap->add_option("--size", ho.size, "image side in pixels")->check(CLI::Range(64, 4096));
+  heatmap->add_flag("--force", ho.force, "overwrite an earlier heatmap in the output folder");
+
   auto* report = app.add_subcommand("report", "write the comparison table (report.md, report.csv) and plots");
   std::string report_dir;
   report->add_option("EXPERIMENT_DIR", report_dir, "runs/<experiment>")->required();
@@ -177,6 +193,9 @@ int main(int argc, char** argv) {
       }
     } else if (*eval) {
       infobot::runner::EvalCheckpoint(eval_ckpt, eval_scenario, eval_params, eval_episodes, !eval_stochastic, std::cout);
+    } else if (*heatmap) {
+      infobot::runner::HeatmapCheckpoint(heat_ckpt, heat_scenario, heat_params, heat_episodes, heat_greedy, ho,
+                                         std::cout);
     } else if (*report) {
       const auto r = infobot::runner::WriteReport(report_dir);
       std::cout << r.markdown << "\nwrote " << r.markdown_path << " and " << r.csv_path << "\n";

@@ -14,6 +14,7 @@
 #include "comm/gate.h"
 #include "scenarios/error.h"
 #include "scenarios/runner/experiment.h"
+#include "scenarios/runner/heatmap.h"
 #include "scenarios/runner/random_policy.h"
 #include "scenarios/runner/render_run.h"
 #include "scenarios/runner/run_files.h"
@@ -325,21 +326,35 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
   return 0;
 }
 
-void EvalCheckpoint(const std::string& checkpoint, const std::string& scenario_target,
-                    const std::vector<std::string>& params, int episodes, bool greedy, std::ostream& out) {
+namespace {
+
+// A trained run around `checkpoint`, and the scenario to play it on: its own (with `params`
+// overrides) or `scenario_target`.
+struct LoadedCheckpoint {
+  Experiment e;
+  uint64_t seed = 0;
+  std::unique_ptr<scenarios::VectorEnv> env;  // the trainer's (kept alive for it)
+  std::unique_ptr<agents::Trainer> trainer;
+  scenarios::ScenarioPtr scenario;
+  agents::EvalOptions options;
+};
+
+LoadedCheckpoint LoadForEvaluation(const std::string& checkpoint, const std::string& scenario_target,
+                                   const std::vector<std::string>& params, int episodes, bool greedy) {
   agents::PinThreads();
   if (!fs::exists(checkpoint)) throw RuntimeError("no checkpoint at " + checkpoint);
   const fs::path run_dir = fs::path(checkpoint).parent_path().parent_path();
   const std::string config = (run_dir / "config.json").string();
   if (!fs::exists(config))
     throw RuntimeError("no " + config + " next to the checkpoint (expected <run>/checkpoints/<file>.pt)");
-  const Experiment e = LoadExperimentFile(config);
+  LoadedCheckpoint l;
+  l.e = LoadExperimentFile(config);
+  const Experiment& e = l.e;
   if (e.agent.algorithm == "random") throw RuntimeError(config + ": a random run has no checkpoint to evaluate");
-  const uint64_t seed = e.seeds[0];
-  scenarios::VectorEnv env(e.scenario, e.num_envs, seed);
-  auto trainer = MakeTrainer(e, seed, env);
-  trainer->LoadCheckpoint(checkpoint);
-  scenarios::ScenarioPtr s;
+  l.seed = e.seeds[0];
+  l.env = std::make_unique<scenarios::VectorEnv>(e.scenario, e.num_envs, l.seed);
+  l.trainer = MakeTrainer(e, l.seed, *l.env);
+  l.trainer->LoadCheckpoint(checkpoint);
   if (scenario_target.empty()) {
     Json spec = {{"name", e.scenario->info().name}, {"params", e.scenario->params().ToJson()}};
     for (const std::string& kv : params) {
@@ -349,24 +364,77 @@ void EvalCheckpoint(const std::string& checkpoint, const std::string& scenario_t
       if (v.is_discarded()) v = kv.substr(eq + 1);
       spec["params"][kv.substr(0, eq)] = v;
     }
-    s = scenarios::MakeScenario(spec, "/scenario");
+    l.scenario = scenarios::MakeScenario(spec, "/scenario");
   } else {
-    s = ScenarioFromTarget(scenario_target, params);
+    l.scenario = ScenarioFromTarget(scenario_target, params);
   }
-  agents::EvalOptions o;
-  o.episodes = episodes;
-  o.greedy = greedy;
-  o.seed = SeedFor(seed, 9000);
-  o.withhold_messages = e.agent.comm.mode == "off";
-  o.filter = EvalFilter(e, s);
-  const agents::EvalResult r = agents::Evaluate(trainer->policy(), s, o);
-  out << "checkpoint " << checkpoint << " (" << e.name << "/" << e.variant << ", seed " << seed << ", update "
-      << trainer->updates() << ", " << trainer->env_steps() << " env steps)\n";
-  out << "evaluated on " << s->info().name << " " << s->params().ToJson().dump() << ", " << r.episodes << " episodes, "
-      << (greedy ? "greedy" : "stochastic") << "\n";
+  l.options.episodes = episodes;
+  l.options.greedy = greedy;
+  l.options.seed = SeedFor(l.seed, 9000);
+  l.options.withhold_messages = e.agent.comm.mode == "off";
+  l.options.filter = EvalFilter(e, l.scenario);
+  return l;
+}
+
+void Describe(const std::string& checkpoint, const LoadedCheckpoint& l, const agents::EvalResult& r, std::ostream& out) {
+  out << "checkpoint " << checkpoint << " (" << l.e.name << "/" << l.e.variant << ", seed " << l.seed << ", update "
+      << l.trainer->updates() << ", " << l.trainer->env_steps() << " env steps)\n";
+  out << "evaluated on " << l.scenario->info().name << " " << l.scenario->params().ToJson().dump() << ", " << r.episodes
+      << " episodes, " << (l.options.greedy ? "greedy" : "stochastic") << "\n";
   out << "  return " << r.mean_return << ", length " << r.mean_length << ", kl " << r.mean_kl;
   for (const auto& [name, v] : r.metrics) out << ", " << name << " " << v;
   for (const auto& [name, v] : r.filter_stats) out << ", " << name << " " << v;
+  out << "\n";
+}
+
+}  // namespace
+
+void EvalCheckpoint(const std::string& checkpoint, const std::string& scenario_target,
+                    const std::vector<std::string>& params, int episodes, bool greedy, std::ostream& out) {
+  LoadedCheckpoint l = LoadForEvaluation(checkpoint, scenario_target, params, episodes, greedy);
+  const agents::EvalResult r = agents::Evaluate(l.trainer->policy(), l.scenario, l.options);
+  Describe(checkpoint, l, r, out);
+}
+
+void HeatmapCheckpoint(const std::string& checkpoint, const std::string& scenario_target,
+                       const std::vector<std::string>& params, int episodes, bool greedy, HeatmapOptions ho,
+                       std::ostream& out) {
+  LoadedCheckpoint l = LoadForEvaluation(checkpoint, scenario_target, params, episodes, greedy);
+  if (ho.out_dir.empty()) ho.out_dir = (fs::path(checkpoint).parent_path().parent_path() / "heatmap").string();
+  {
+    auto probe = l.scenario->MakeEnv(0);
+    int x = 0, y = 0;
+    std::vector<float> obs(l.scenario->info().obs_size()), goal(l.scenario->info().goal_size()),
+        metrics(l.scenario->info().metric_names.size());
+    scenarios::EnvIO io;
+    io.obs = obs.data(), io.goal = goal.data(), io.metrics = metrics.data();
+    probe->Reset(io);
+    if (!probe->AgentCell(0, &x, &y))
+      throw ConfigError("CHECKPOINT", l.scenario->info().name +
+                                          " is not a cell world (no Env::AgentCell): heatmaps are for the grid scenarios");
+  }
+  PrepareHeatmapDir(ho);
+  CellStats all, first;
+  std::vector<uint8_t> first_level;
+  l.options.observe = [&](int instance, int episode, const scenarios::Env& env, const float* kl) {
+    all.Add(env, kl[0]);
+    if (instance != 0 || episode != 0) return;
+    if (first_level.empty()) {
+      scenarios::StateWriter w;
+      env.SaveState(w);
+      first_level = std::move(w.bytes);
+    }
+    first.Add(env, kl[0]);
+  };
+  const agents::EvalResult r = agents::Evaluate(l.trainer->policy(), l.scenario, l.options);
+  Describe(checkpoint, l, r, out);
+  auto level = l.scenario->MakeEnv(0);
+  scenarios::StateReader reader(first_level.data(), first_level.size());
+  level->LoadState(reader);
+  const auto files = WriteHeatmap(*level, all, first, ho);
+  out << "KL by kind of cell (" << all.steps() << " agent-steps):\n" << all.ByLabelMarkdown();
+  out << "wrote";
+  for (const auto& f : files) out << " " << f;
   out << "\n";
 }
 

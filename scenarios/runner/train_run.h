@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "scenarios/runner/heatmap.h"
+
 namespace infobot::runner {
 
 // Returns the process exit status: 0 complete, 130 interrupted. Errors are thrown (ConfigError for
@@ -30,5 +32,12 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
 // or on `scenario_target` (a name or JSON file, with `params` overrides) for `episodes` episodes.
 void EvalCheckpoint(const std::string& checkpoint, const std::string& scenario_target,
                     const std::vector<std::string>& params, int episodes, bool greedy, std::ostream& out);
+
+// `infobot heatmap CHECKPOINT`: plays `episodes` evaluation episodes like EvalCheckpoint and writes
+// the decision-state maps of heatmap.h (per-cell mean KL and visits, the KL per kind of cell) into
+// options.out_dir (default <run>/heatmap). ConfigError when the scenario is not a cell world.
+void HeatmapCheckpoint(const std::string& checkpoint, const std::string& scenario_target,
+                       const std::vector<std::string>& params, int episodes, bool greedy, HeatmapOptions options,
+                       std::ostream& out);
 
 }  // namespace infobot::runner
