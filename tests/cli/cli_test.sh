@@ -45,8 +45,11 @@ if [ "$(head -c 6 "$tmp/r/episode.gif" 2>/dev/null)" != "GIF89a" ] || [ ! -s "$t
   echo "FAIL render-files: no GIF89a or no 9th frame"; fail=1; else echo "ok   render-files"; fi
 check render-no-overwrite 2 "already holds a render" -- "$bin" render particles/mordatch --out "$tmp/r"
 check render-force 0 "episode.gif" -- "$bin" render particles/reference --no-png --force --out "$tmp/r"
-check render-no-renderer 2 "has no renderer" -- "$bin" render gridworld/tmaze --out "$tmp/t"
-[ -e "$tmp/t/episode.gif" ] && { echo "FAIL render-no-renderer left a file"; fail=1; }
+for grid in tmaze multiroom findobj pacman ascii; do
+  check "render-$grid" 0 "episode.gif (6 frames)" -- "$bin" render gridworld/$grid --max-frames 6 --no-png --out "$tmp/g-$grid"
+done
+check render-ascii-map 0 "episode.gif" -- "$bin" render gridworld/ascii -p 'map=#####|#>.G#|#####' --no-png --out "$tmp/g-map"
+check render-ascii-bad-map 2 "unknown cell '?' at row 1, column 2" -- "$bin" render gridworld/ascii -p 'map=#####|#>?G#|#####' --out "$tmp/g-bad"
 check render-bad-param 2 "/scenario/params/num_agents: expected an integer in \[2, 6\]" -- "$bin" render particles/mordatch -p num_agents=9 --out "$tmp/b"
 check render-param-form 2 "expected name=value" -- "$bin" render particles/mordatch -p num_agents --out "$tmp/b"
 if [ $fail = 0 ]; then echo "cli: all passed"; fi

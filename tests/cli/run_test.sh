@@ -110,6 +110,17 @@ now=$($py -c "import json; print(json.load(open('$sum'))['env_steps'])")
 "$bin" eval runs/nothing/checkpoints/latest.pt >e3.out 2>e3.err; rc=$?
 [ $rc = 1 ] && grep -q "no checkpoint" e3.err && ok eval-missing || bad eval-missing e3.err
 
+# 6b. heatmap: the decision-state maps of a trained tmaze agent; refusing to overwrite; not a grid.
+"$bin" heatmap runs/cli_run/infobot/seed-0/checkpoints/latest.pt --episodes 20 >h.out 2>h.err &&
+  grep -q "| junction |" h.out && [ -s runs/cli_run/infobot/seed-0/heatmap/kl.png ] &&
+  [ -s runs/cli_run/infobot/seed-0/heatmap/episode0_visits.png ] &&
+  head -1 runs/cli_run/infobot/seed-0/heatmap/cells.csv | grep -q "x,y,label,visits,mean_kl" &&
+  grep -q "junction" runs/cli_run/infobot/seed-0/heatmap/by_label.md && ok heatmap || bad heatmap h.out h.err
+"$bin" heatmap runs/cli_run/infobot/seed-0/checkpoints/latest.pt --episodes 5 >h2.out 2>h2.err; rc=$?
+[ $rc = 2 ] && grep -q "already holds a heatmap" h2.err && ok heatmap-no-overwrite || bad heatmap-no-overwrite h2.err
+"$bin" heatmap runs/cli_run/infobot/seed-0/checkpoints/latest.pt --episodes 5 --force --out hm2 >h3.out 2>h3.err &&
+  [ -s hm2/visits.png ] && ok heatmap-out || bad heatmap-out h3.out h3.err
+
 # 7. Faults: an unwritable output folder, a report of nothing, a bad variant name.
 "$bin" run exp.json --out /proc/infobot >u.out 2>u.err; rc=$?
 [ $rc = 1 ] && [ "$(wc -l <u.err)" = 1 ] && grep -q "cannot create the run folder" u.err && ok unwritable || bad unwritable u.err
