@@ -37,7 +37,7 @@ UpdateStats A2C::Update() {
       torch::NoGradGuard no_grad;
       const auto e = Noise(N);
       goal_in = Filtered(obs_, goal_, hidden_);
-      auto out = policy_->forward(obs_, goal_in, hidden_, e, /*with_value=*/false);
+      auto out = policy_->Infer(obs_, goal_in, hidden_, e, /*with_value=*/false);
       Sample(out, &d, &c);
       kl = out.kl;
       next_hidden = out.hidden;
@@ -70,7 +70,7 @@ UpdateStats A2C::Update() {
       torch::NoGradGuard no_grad;
       const auto final_obs = io_.FinalObs();
       r = r + gamma * truncated *
-                  policy_->Value(final_obs, Filtered(final_obs, CurrentFinalGoal(), hidden_, false), hidden_);
+                  policy_->InferValue(final_obs, Filtered(final_obs, CurrentFinalGoal(), hidden_, false), hidden_);
     }
     rewards.push_back(r - beta * kl);  // the modified reward r - beta * KL
     dones.push_back(done);
@@ -88,7 +88,7 @@ UpdateStats A2C::Update() {
   torch::Tensor R;
   {
     torch::NoGradGuard no_grad;
-    R = policy_->Value(obs_, Filtered(obs_, goal_, hidden_, false), hidden_);
+    R = policy_->InferValue(obs_, Filtered(obs_, goal_, hidden_, false), hidden_);
   }
   std::vector<torch::Tensor> returns(T);
   for (int t = T - 1; t >= 0; --t) {

@@ -125,7 +125,7 @@ EvalResult Evaluate(Policy policy, const scenarios::ScenarioPtr& scenario, const
       eps = at::normal(0.0, 1.0, {rows, policy->z_dim()}, gen);
     const auto obs = io.Obs();
     const auto goal = o.filter ? o.filter->Apply(*policy, obs, io.Goal(), hidden) : io.Goal();
-    auto out = policy->forward(obs, goal, hidden, eps, /*with_value=*/false);
+    auto out = policy->Infer(obs, goal, hidden, eps, /*with_value=*/false);
     kl_sum += out.kl.sum().item<double>();
     kl_count += rows;
     if (o.observe) {

@@ -1,6 +1,10 @@
 // agents/policy.cpp — see policy.h.
 #include "agents/policy.h"
 
+#include <algorithm>
+#include <cmath>
+
+#include "agents/fast_mlp.h"
 #include "scenarios/error.h"
 
 namespace infobot::agents {
@@ -15,6 +19,33 @@ torch::nn::Sequential Mlp(int in, const std::vector<int>& hidden) {
     in = h;
   }
   return s;
+}
+
+// Runs a stack of Linear and Tanh modules on n rows of x (width `in`, row stride ldx) through the
+// ping-pong buffers a and b; returns the output width and sets *y to the output rows.
+int RunStack(const torch::nn::Sequential& seq, const float* x, int n, int in, int ldx, std::vector<float>& a,
+             std::vector<float>& b, const float** y) {
+  const float* cur = x;
+  int width = in, ld = ldx;
+  bool into_a = true;
+  for (const auto& m : *seq) {
+    if (auto* lin = m.ptr()->as<torch::nn::LinearImpl>()) {
+      const int out = static_cast<int>(lin->weight.size(0));
+      std::vector<float>& dst = into_a ? a : b;
+      into_a = !into_a;
+      dst.resize(static_cast<size_t>(n) * out);
+      fast::Linear(cur, n, width, ld, lin->weight.data_ptr<float>(),
+                   lin->bias.defined() ? lin->bias.data_ptr<float>() : nullptr, out, dst.data(), out);
+      cur = dst.data();
+      width = ld = out;
+    } else {
+      INFOBOT_CHECK(m.ptr()->as<torch::nn::TanhImpl>() != nullptr);
+      INFOBOT_CHECK(cur != x);  // a stack starts with a Linear, so tanh never touches the input
+      fast::Tanh(const_cast<float*>(cur), n, width, ld);
+    }
+  }
+  *y = cur;
+  return ld;
 }
 
 }  // namespace
@@ -142,6 +173,110 @@ torch::Tensor PolicyImpl::Value(const torch::Tensor& obs, const torch::Tensor& g
   auto h = Features(obs);
   if (recurrent()) h = gru_->forward(h, hidden);
   return value_->forward(critic_->forward(shape_.goal_dim > 0 ? torch::cat({h, goal}, -1) : h)).squeeze(-1);
+}
+
+PolicyOutput PolicyImpl::Infer(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
+                               const torch::Tensor& eps, bool with_value) {
+  torch::NoGradGuard no_grad;
+  if (options_.body != "mlp" || !fast::Enabled()) return forward(obs, goal, hidden, eps, with_value);
+  const auto x = obs.reshape({obs.size(0), -1}).to(torch::kFloat32).contiguous();
+  const int n = static_cast<int>(x.size(0)), D = state_dim_, G = shape_.goal_dim;
+  const float* h = x.data_ptr<float>();
+  torch::Tensor gc;
+  if (G > 0) {
+    gc = goal.to(torch::kFloat32).contiguous();
+    hg_.resize(static_cast<size_t>(n) * (D + G));
+    const float* g = gc.data_ptr<float>();
+    for (int r = 0; r < n; ++r) {
+      std::copy(h + static_cast<size_t>(r) * D, h + static_cast<size_t>(r + 1) * D, hg_.data() + static_cast<size_t>(r) * (D + G));
+      std::copy(g + static_cast<size_t>(r) * G, g + static_cast<size_t>(r + 1) * G,
+                hg_.data() + static_cast<size_t>(r) * (D + G) + D);
+    }
+  }
+  const float* hg = G > 0 ? hg_.data() : h;  // [h, g] rows, D + G wide
+  torch::Tensor kl = torch::zeros({n});
+  const float* actor_x = hg;
+  int actor_in = D + G;
+  if (has_bottleneck()) {
+    const BottleneckOptions& bo = bottleneck_->options();
+    const int Z = bo.z_dim;
+    const float lo = static_cast<float>(bo.min_logvar), hi = static_cast<float>(bo.max_logvar);
+    const float* st = nullptr;  // encoder output rows [mu, logvar]
+    const int sw = RunStack(bottleneck_->encoder(), hg, n, D + G, D + G, a_, b_, &st);
+    INFOBOT_CHECK(sw == 2 * Z);
+    const float* qs = nullptr;  // learned prior rows [mu_q, logvar_q]
+    if (bottleneck_->prior_net()) RunStack(bottleneck_->prior_net(), h, n, D, D, c_, d_, &qs);
+    torch::Tensor ec;
+    const float* e = nullptr;
+    if (eps.defined()) {
+      ec = eps.to(torch::kFloat32).contiguous();
+      e = ec.data_ptr<float>();
+    }
+    hz_.resize(static_cast<size_t>(n) * (D + Z));
+    float* klp = kl.data_ptr<float>();
+    for (int r = 0; r < n; ++r) {
+      float* row = hz_.data() + static_cast<size_t>(r) * (D + Z);
+      std::copy(h + static_cast<size_t>(r) * D, h + static_cast<size_t>(r + 1) * D, row);
+      float sum = 0.f;
+      for (int k = 0; k < Z; ++k) {
+        const float mu = st[r * sw + k], lv = std::clamp(st[r * sw + Z + k], lo, hi);
+        row[D + k] = e ? mu + std::exp(0.5f * lv) * e[r * Z + k] : mu;
+        if (qs) {
+          const float mq = qs[r * sw + k], lq = std::clamp(qs[r * sw + Z + k], lo, hi);
+          const float diff = mu - mq;
+          sum += 0.5f * (std::exp(lv - lq) + diff * diff * std::exp(-lq) - 1.f - (lv - lq));
+        } else {
+          sum += 0.5f * (std::exp(lv) + mu * mu - 1.f - lv);
+        }
+      }
+      klp[r] = sum;
+    }
+    actor_x = hz_.data();
+    actor_in = D + Z;
+  }
+  const float* a = nullptr;
+  const int aw = RunStack(actor_, actor_x, n, actor_in, actor_in, a_, b_, &a);
+  torch::Tensor logits, mean, log_std, value;
+  if (logits_) {
+    const int L = static_cast<int>(logits_->weight.size(0));
+    logits = torch::empty({n, L});
+    fast::Linear(a, n, aw, aw, logits_->weight.data_ptr<float>(), logits_->bias.data_ptr<float>(), L,
+                 logits.data_ptr<float>(), L);
+  }
+  if (mean_) {
+    const int B = shape_.box_dim;
+    mean = torch::empty({n, B});
+    fast::Linear(a, n, aw, aw, mean_->weight.data_ptr<float>(), mean_->bias.data_ptr<float>(), B,
+                 mean.data_ptr<float>(), B);
+    log_std = log_std_.detach().expand_as(mean);
+  }
+  if (with_value) value = InferValue(obs, goal, hidden);
+  return PolicyOutput{ActionDistribution(shape_.nvec, logits, mean, log_std), value, kl, torch::Tensor()};
+}
+
+torch::Tensor PolicyImpl::InferValue(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden) {
+  torch::NoGradGuard no_grad;
+  if (options_.body != "mlp" || !fast::Enabled()) return Value(obs, goal, hidden);
+  const auto x = obs.reshape({obs.size(0), -1}).to(torch::kFloat32).contiguous();
+  const int n = static_cast<int>(x.size(0)), D = state_dim_, G = shape_.goal_dim;
+  const float* h = x.data_ptr<float>();
+  torch::Tensor gc;
+  std::vector<float>& hg = hz_;  // free here (Infer has finished with it)
+  if (G > 0) {
+    gc = goal.to(torch::kFloat32).contiguous();
+    const float* g = gc.data_ptr<float>();
+    hg.resize(static_cast<size_t>(n) * (D + G));
+    for (int r = 0; r < n; ++r) {
+      std::copy(h + static_cast<size_t>(r) * D, h + static_cast<size_t>(r + 1) * D, hg.data() + static_cast<size_t>(r) * (D + G));
+      std::copy(g + static_cast<size_t>(r) * G, g + static_cast<size_t>(r + 1) * G,
+                hg.data() + static_cast<size_t>(r) * (D + G) + D);
+    }
+  }
+  const float* c = nullptr;
+  const int cw = RunStack(critic_, G > 0 ? hg.data() : h, n, D + G, D + G, c_, d_, &c);
+  torch::Tensor value = torch::empty({n});
+  fast::Linear(c, n, cw, cw, value_->weight.data_ptr<float>(), value_->bias.data_ptr<float>(), 1, value.data_ptr<float>(), 1);
+  return value;
 }
 
 }  // namespace infobot::agents

@@ -56,6 +56,14 @@ class PolicyImpl : public torch::nn::Module {
   // The state-value alone (for bootstrapping a truncated episode's final observation).
   torch::Tensor Value(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden);
 
+  // forward() and Value() for acting, without gradients: rollouts and evaluation. With the mlp body
+  // the layers run as raw kernels (fast_mlp.h: the same BLAS, no per-operator dispatch or autograd
+  // bookkeeping), equal to forward() up to float rounding (tests/agents/fast_mlp_test.cpp); other
+  // bodies fall back to forward() under NoGradGuard. The outputs do not require gradients.
+  PolicyOutput Infer(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
+                     const torch::Tensor& eps, bool with_value = true);
+  torch::Tensor InferValue(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden);
+
   bool recurrent() const { return options_.body == "gru"; }
   int hidden_size() const { return recurrent() ? options_.feature_dim : 0; }
   bool has_bottleneck() const { return options_.bottleneck == "kl"; }
@@ -78,6 +86,8 @@ class PolicyImpl : public torch::nn::Module {
   torch::nn::Sequential actor_{nullptr}, critic_{nullptr};
   torch::nn::Linear logits_{nullptr}, mean_{nullptr}, value_{nullptr};
   torch::Tensor log_std_;
+  // Infer's scratch rows ([h, g], [h, z], and two ping-pong pairs for the layer stacks).
+  std::vector<float> hg_, hz_, a_, b_, c_, d_;
 };
 TORCH_MODULE(Policy);
 

@@ -45,7 +45,7 @@ UpdateStats PPO::Update() {
     {
       torch::NoGradGuard no_grad;
       const auto e = Noise(N);
-      auto out = policy_->forward(obs_, goal_, hidden_, e);
+      auto out = policy_->Infer(obs_, goal_, hidden_, e);
       Sample(out, &d, &c);
       logps.push_back(out.dist.LogProb(d, c));
       values.push_back(out.value);
@@ -77,7 +77,7 @@ UpdateStats PPO::Update() {
     }
     if (truncated.any().item<bool>()) {
       torch::NoGradGuard no_grad;
-      r = r + gamma * truncated * policy_->Value(io_.FinalObs(), CurrentFinalGoal(), hidden_);
+      r = r + gamma * truncated * policy_->InferValue(io_.FinalObs(), CurrentFinalGoal(), hidden_);
     }
     rewards.push_back(r - beta * kl);
     dones.push_back(done);
@@ -95,7 +95,7 @@ UpdateStats PPO::Update() {
   torch::Tensor next_value;
   {
     torch::NoGradGuard no_grad;
-    next_value = policy_->Value(obs_, goal_, hidden_);
+    next_value = policy_->InferValue(obs_, goal_, hidden_);
   }
   std::vector<torch::Tensor> adv(T);
   torch::Tensor gae = torch::zeros({N});

@@ -41,7 +41,7 @@ UpdateStats Reinforce::Update() {
     {
       torch::NoGradGuard no_grad;
       const auto e = Noise(N);
-      auto out = policy_->forward(obs_, goal_, hidden_, e);
+      auto out = policy_->Infer(obs_, goal_, hidden_, e);
       Sample(out, &d, &c);
       kl = out.kl;
       next_hidden = out.hidden;

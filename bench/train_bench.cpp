@@ -2,12 +2,14 @@
 // 3x128, bottleneck z 16), 16 envs, 5-step rollouts, one LibTorch/OpenBLAS thread.
 // Prints env-steps/s, updates/s and the split of an update into environment, forward (rollout
 // inference, returns, loss) and backward + optimiser.
-//   build/infobot_bench_train [scenario] [updates] [scenario params as JSON]
+//   build/infobot_bench_train [--no-fast] [scenario] [updates] [scenario params as JSON]
+// --no-fast: rollouts through LibTorch's forward() instead of the raw-kernel path (agents/fast_mlp.h).
 #include <chrono>
 #include <cstdio>
 #include <string>
 
 #include "agents/a2c.h"
+#include "agents/fast_mlp.h"
 #include "agents/threads.h"
 #include "scenarios/vector_env.h"
 
@@ -15,6 +17,11 @@ using namespace infobot;
 
 int main(int argc, char** argv) {
   agents::PinThreads();
+  if (argc > 1 && std::string(argv[1]) == "--no-fast") {
+    agents::fast::SetEnabled(false);
+    --argc;
+    ++argv;
+  }
   const std::string name = argc > 1 ? argv[1] : "gridworld/tmaze";
   const int updates = argc > 2 ? std::atoi(argv[2]) : 2000;
   try {

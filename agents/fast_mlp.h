@@ -1,0 +1,23 @@
+// agents/fast_mlp.h — the few dense kernels of a rollout's forward pass, on raw float buffers,
+// without LibTorch's per-operator dispatch, autograd bookkeeping and allocations (which were most
+// of the time of a 16-row forward pass: see the README's training benchmark). Matrix products go to
+// the same BLAS as LibTorch's (OpenBLAS through libblas.so.3, one thread), tanh to Eigen's
+// vectorised kernel. PolicyImpl::Infer (policy.h) composes them; tests/agents/fast_mlp_test.cpp
+// checks it against PolicyImpl::forward. No LibTorch header here.
+#pragma once
+
+namespace infobot::agents::fast {
+
+// y[n, out] = x[n, in] * w[out, in]^T + b[out] (a torch::nn::Linear; w row-major as LibTorch's).
+// ldx / ldy: the row strides of x and y (>= in, >= out), so that x and y can be column blocks of
+// wider buffers (a concatenation without a copy).
+void Linear(const float* x, int n, int in, int ldx, const float* w, const float* b, int out, float* y, int ldy);
+// x[n, cols] <- tanh(x) in place, rows `ld` apart.
+void Tanh(float* x, int n, int cols, int ld);
+
+// On by default. Off, PolicyImpl::Infer runs forward() instead: for A/B measurements
+// (infobot_bench_train --no-fast) and for ruling this path out when a result looks wrong.
+void SetEnabled(bool on);
+bool Enabled();
+
+}  // namespace infobot::agents::fast

@@ -1,0 +1,100 @@
+// tests/agents/fast_mlp_test.cpp — PolicyImpl::Infer (the raw-kernel rollout path) equals
+// PolicyImpl::forward for every configuration it serves, and keeps up with parameter updates.
+#include <catch2/catch.hpp>
+
+#include "agents/policy.h"
+
+using namespace infobot::agents;
+
+namespace {
+
+void CheckClose(const torch::Tensor& a, const torch::Tensor& b, const char* what) {
+  INFO(what);
+  REQUIRE(a.defined() == b.defined());
+  if (!a.defined()) return;
+  REQUIRE(a.sizes() == b.sizes());
+  const double err = (a - b).abs().max().item<double>();
+  const double scale = std::max(1.0, b.abs().max().item<double>());
+  CHECK(err <= 2e-5 * scale);
+}
+
+void Compare(Policy p, const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& eps) {
+  torch::NoGradGuard no_grad;
+  const auto slow = p->forward(obs, goal, torch::Tensor(), eps, true);
+  const auto fast = p->Infer(obs, goal, torch::Tensor(), eps, true);
+  CheckClose(fast.kl, slow.kl, "kl");
+  CheckClose(fast.value, slow.value, "value");
+  CheckClose(p->InferValue(obs, goal, torch::Tensor()), p->Value(obs, goal, torch::Tensor()), "InferValue");
+  REQUIRE(fast.dist.log_probs().size() == slow.dist.log_probs().size());
+  for (size_t k = 0; k < slow.dist.log_probs().size(); ++k)
+    CheckClose(fast.dist.log_probs()[k], slow.dist.log_probs()[k], "log-probabilities");
+  torch::Tensor fd, fc, sd, sc;
+  fast.dist.Mode(&fd, &fc);
+  slow.dist.Mode(&sd, &sc);
+  CheckClose(fc, sc, "Gaussian mean");
+  CHECK(fast.kl.requires_grad() == false);
+}
+
+}  // namespace
+
+TEST_CASE("Infer equals forward: bottleneck or not, both priors, discrete and Gaussian heads", "[fast]") {
+  struct Config {
+    const char* bottleneck;
+    const char* prior;
+    std::vector<int64_t> nvec;
+    int box;
+    int goal;
+  };
+  const std::vector<Config> configs = {
+      {"kl", "normal", {4}, 0, 2},        {"kl", "learned", {4}, 0, 2}, {"none", "normal", {5, 3}, 0, 3},
+      {"kl", "normal", {5, 21}, 2, 10},   {"kl", "learned", {}, 3, 4},  {"none", "normal", {7}, 0, 0},
+  };
+  int k = 0;
+  for (const Config& c : configs) {
+    DYNAMIC_SECTION("config " << k++ << " " << c.bottleneck << " " << c.prior) {
+      torch::manual_seed(3);
+      NetworkShape shape;
+      shape.obs_shape = {2, 9};  // flattened by the mlp body
+      shape.goal_dim = c.goal;
+      shape.nvec = c.nvec;
+      shape.box_dim = c.box;
+      NetworkOptions o;
+      o.bottleneck = c.bottleneck;
+      o.prior = c.prior;
+      Policy p(shape, o);
+      // Random weights of a realistic size (the initial logits layer is tiny) and random inputs.
+      {
+        torch::NoGradGuard no_grad;
+        for (auto& t : p->parameters()) t.normal_(0.0, 0.3);
+      }
+      const auto obs = torch::randn({16, 2, 9});
+      const auto goal = torch::randn({16, c.goal});
+      const auto eps = torch::randn({16, o.z_dim});
+      Compare(p, obs, goal, eps);
+      Compare(p, obs, goal, torch::Tensor());  // the bottleneck's mean (evaluation)
+      // An in-place update of the parameters (what an optimiser does) is seen by the next call.
+      {
+        torch::NoGradGuard no_grad;
+        for (auto& t : p->parameters()) t.add_(0.05);
+      }
+      Compare(p, obs, goal, eps);
+    }
+  }
+}
+
+TEST_CASE("Infer falls back to forward for the gru body", "[fast]") {
+  torch::manual_seed(1);
+  NetworkShape shape;
+  shape.obs_shape = {6};
+  shape.goal_dim = 2;
+  shape.nvec = {3};
+  NetworkOptions o;
+  o.body = "gru";
+  Policy p(shape, o);
+  const auto obs = torch::randn({4, 6}), goal = torch::randn({4, 2}), h = torch::randn({4, o.feature_dim});
+  torch::NoGradGuard no_grad;
+  const auto a = p->forward(obs, goal, h, torch::Tensor(), true);
+  const auto b = p->Infer(obs, goal, h, torch::Tensor(), true);
+  CHECK(torch::equal(a.dist.log_probs()[0], b.dist.log_probs()[0]));
+  CHECK(torch::equal(a.hidden, b.hidden));
+}
