@@ -110,16 +110,24 @@ UpdateStats A2C::Update() {
   CheckFinite(policy_loss, "the policy loss");
   CheckFinite(value_loss, "the value loss");
   CheckFinite(kl, "the bottleneck KL");
+  auto loss = policy_loss + common_.value_coef * value_loss - common_.entropy_coef * entropy + beta * kl;
+  if (signal_coef_ > 0) {  // positive signalling: reward informative utterances
+    const auto info = UtteranceInformation(out.dist);
+    CheckFinite(info, "the utterance information");
+    loss = loss - signal_coef_ * info;
+    stats.filter_stats.emplace_back("utterance_info", info.item<double>());
+  }
   stats.seconds_forward += Since(t0);
   t0 = Clock::now();
-  Step(policy_loss + common_.value_coef * value_loss - common_.entropy_coef * entropy + beta * kl);
+  Step(loss);
   stats.seconds_backward += Since(t0);
 
   stats.policy_loss = policy_loss.item<double>();
   stats.value_loss = value_loss.item<double>();
   stats.entropy = entropy.item<double>();
   stats.kl = kl.item<double>();
-  if (filter_) stats.filter_stats = filter_->TakeNamedStats();
+  if (filter_)
+    for (auto& kv : filter_->TakeNamedStats()) stats.filter_stats.push_back(std::move(kv));
   return Finish(stats);
 }
 

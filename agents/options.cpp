@@ -85,6 +85,7 @@ Json AgentConfig::ToJson() const {
   j["options"] = o;
   j["comm"] = Json{{"mode", comm.mode}};
   if (comm.mode == "gate") j["comm"]["tau"] = comm.tau;
+  if (comm.signal_coef != 0) j["comm"]["signal_coef"] = comm.signal_coef;
   j["bonus"] = Json{{"type", bonus.type}};
   if (bonus.type != "none") j["bonus"]["beta"] = bonus.beta;
   if (bonus.type == "infobot") j["bonus"]["checkpoint"] = bonus.checkpoint;
@@ -137,6 +138,10 @@ AgentConfig AgentConfig::FromJson(const Json& j, const std::string& path) {
     ObjectReader q(*m, r.PathOf("comm"));
     c.comm.mode = q.Choice("mode", c.comm.mode, {"on", "off", "gate"});
     c.comm.tau = q.Float("tau", c.comm.tau, 0.0, 1e6);
+    c.comm.signal_coef = q.Float("signal_coef", c.comm.signal_coef, 0.0, 100.0);
+    if (c.comm.signal_coef != 0 && c.algorithm != "a2c")
+      throw ConfigError(q.PathOf("signal_coef"), "positive signalling is implemented for a2c only (algorithm is \"" +
+                                                     c.algorithm + "\")");
     if (c.comm.mode == "gate" && c.algorithm != "a2c")
       throw ConfigError(q.PathOf("mode"), "the listener gate is implemented for \"a2c\" only (algorithm is \"" +
                                               c.algorithm + "\")");

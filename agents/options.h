@@ -92,6 +92,11 @@ struct BonusOptions {
 struct CommOptions {
   std::string mode = "on";  // "on" | "off" | "gate"
   double tau = 0.05;
+  // Positive signalling (Eccles et al. 2019), A2C only: the loss subtracts signal_coef times
+  // H(mean utterance distribution over the batch) - mean H(utterance distribution), an estimate of
+  // I(utterance; state) that rewards utterances which differ between states and are confident in
+  // each. 0 (default) leaves training as in the paper.
+  double signal_coef = 0.0;
 };
 
 // The "agent" block of an experiment file.

@@ -203,6 +203,24 @@ void Trainer::Sample(const PolicyOutput& out, torch::Tensor* discrete, torch::Te
   if (continuous->defined()) CheckFinite(*continuous, "the policy's continuous action");
 }
 
+void Trainer::SetSignalling(double coef) {
+  const auto& agents = env_.info().agents;
+  utterance_component_ = agents.empty() ? -1 : agents[0].utterance_component;
+  for (const auto& a : agents)
+    if (a.utterance_component != utterance_component_) utterance_component_ = -1;  // no shared head
+  signal_coef_ = utterance_component_ >= 0 ? coef : 0.0;
+}
+
+torch::Tensor Trainer::UtteranceInformation(const ActionDistribution& dist) const {
+  INFOBOT_CHECK(utterance_component_ >= 0);
+  const auto& lp = dist.log_probs()[utterance_component_];  // [rows, V]
+  const auto p = lp.exp();
+  const auto mean_p = p.mean(0);
+  const auto h_mean = -(mean_p * torch::log(mean_p + 1e-8)).sum();
+  const auto mean_h = -(p * lp).sum(-1).mean();
+  return h_mean - mean_h;
+}
+
 torch::Tensor Trainer::Noise(int64_t rows) {
   if (!policy_->has_bottleneck()) return torch::Tensor();
   return at::normal(0.0, 1.0, {rows, policy_->z_dim()}, gen_);

@@ -38,7 +38,9 @@ struct UpdateStats {
   double policy_loss = 0, value_loss = 0, entropy = 0, kl = 0, bonus = 0;
   double mean_return = 0, mean_length = 0;  // over the last episode_window episodes
   std::vector<std::pair<std::string, double>> episode_metrics;  // window means, e.g. success
-  std::vector<std::pair<std::string, double>> filter_stats;     // the goal filter's, e.g. comm_rate
+  // Named statistics of the goal filter (comm_rate, message_kl) and of the communication losses
+  // (utterance_info: the positive-signalling estimate of I(utterance; state), nats).
+  std::vector<std::pair<std::string, double>> filter_stats;
   int64_t episodes = 0;                                          // finished so far
   double seconds_env = 0, seconds_forward = 0, seconds_backward = 0;  // this update's split
 };
@@ -112,6 +114,11 @@ class Trainer {
   void SetBonus(std::shared_ptr<Bonus> bonus) { bonus_ = std::move(bonus); }
   // A2C only (the other trainers reject a filter): see GoalFilter.
   void SetGoalFilter(std::shared_ptr<GoalFilter> filter);
+  // Positive signalling (CommOptions::signal_coef) on the scenario's utterance component; A2C uses
+  // it. Ignored (0) when the agents do not speak.
+  void SetSignalling(double coef);
+  // H(mean over rows of the utterance distribution) - mean over rows of its entropy: [] (scalar).
+  torch::Tensor UtteranceInformation(const ActionDistribution& dist) const;
   // Replaces the scenario's goal channel by the value-buffer goal, re-selected every
   // `refresh_every` updates from the states seen (the policy must use StateGoalShape()).
   void SetGoalProvider(std::shared_ptr<ValueBufferGoal> provider, int refresh_every = 10);
@@ -158,6 +165,8 @@ class Trainer {
   at::Generator gen_;
   std::shared_ptr<Bonus> bonus_;
   std::shared_ptr<GoalFilter> filter_;
+  double signal_coef_ = 0;
+  int utterance_component_ = -1;
   // The goal the policy acts on: the filter's output when there is one.
   torch::Tensor Filtered(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
                          bool count = true);

@@ -17,7 +17,9 @@
 // Actions: Discrete(4): 0 up (-y), 1 right (+x), 2 down (+y), 3 left (-x); a move into a wall stays.
 // Goal channel: "relative" [(gx - x) / T, (gy - y) / T] with T the tile side (the paper's UVFA
 // "relative distance"), "image" the window centred on the goal (UVFA "goal image"), or "none".
-// Reward 1 on reaching the goal (terminates), 0 otherwise. max_steps = 10 * size^2 unless given.
+// Reward 1 on reaching the goal (terminates), 0 otherwise. max_steps = 4 * size^2 unless given (our
+// choice; the paper gives none): 144 steps on 6 x 6, 484 on 11 x 11, where the shortest path averages
+// 16 and 33 steps and the uniform random policy succeeds 19 % and 9 % of the time.
 // Metrics: success, shortest_path (the optimal number of steps of the episode, by BFS).
 #include <algorithm>
 #include <cmath>
@@ -47,7 +49,7 @@ ParamTable PacManTable() {
       .Int("window", 5, 3, 31, "side of the partial window around the agent (odd)")
       .Choice("goal_channel", "relative", {"relative", "image", "none"},
               "goal position relative to the agent, the window around the goal, or nothing")
-      .Int("max_steps", 0, 0, 1000000, "episode limit; 0 = 10 * size^2");
+      .Int("max_steps", 0, 0, 1000000, "episode limit; 0 = 4 * size^2 (a random walk then succeeds 19 % on 6x6, 9 % on 11x11)");
   return t;
 }
 
@@ -288,7 +290,7 @@ scenarios::ScenarioPtr PacMan::Make(const Params& p, const std::string& path) {
   a.goal = g == "relative" ? Space::Box({2}, -1.f, 1.f) : Space::Box({g == "image" ? W * W * 2 : 0}, 0.f, 1.f);
   a.discrete_actions = Space::Discrete(4);
   info.agents = {a};
-  info.max_episode_steps = p.Int("max_steps") > 0 ? static_cast<int>(p.Int("max_steps")) : 10 * N * N;
+  info.max_episode_steps = p.Int("max_steps") > 0 ? static_cast<int>(p.Int("max_steps")) : 4 * N * N;
   info.metric_names = {"success", "shortest_path"};
   info.goal_doc = g == "relative" ? "goal position relative to the agent, [(gx-x)/T, (gy-y)/T]"
                   : g == "image"  ? "the window around the goal, [wall, goal] per tile"

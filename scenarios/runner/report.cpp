@@ -56,6 +56,7 @@ ReportResult WriteReport(const std::string& dir) {
   std::vector<std::string> variants, metric_order;
   ReportResult out;
   int runs = 0;
+  std::map<std::string, int> complete;  // complete runs per variant
   std::vector<fs::path> variant_dirs;
   for (const auto& v : fs::directory_iterator(dir))
     if (v.is_directory()) variant_dirs.push_back(v.path());
@@ -79,6 +80,7 @@ ReportResult WriteReport(const std::string& dir) {
         continue;
       }
       if (std::find(variants.begin(), variants.end(), variant) == variants.end()) variants.push_back(variant);
+      ++complete[variant];
       for (auto it = s["final"].begin(); it != s["final"].end(); ++it) {
         if (!it.value().is_number()) continue;
         if (std::find(metric_order.begin(), metric_order.end(), it.key()) == metric_order.end())
@@ -152,10 +154,7 @@ ReportResult WriteReport(const std::string& dir) {
   md += "\n|---|";
   for (size_t k = 0; k < variants.size(); ++k) md += "---|";
   md += "\n| runs |";
-  for (const auto& v : variants) {
-    const MetricStats* any = find(v, metric_order.front());
-    md += " " + std::to_string(any ? any->n : 0) + " |";
-  }
+  for (const auto& v : variants) md += " " + std::to_string(complete[v]) + " |";  // metrics may differ by variant
   md += "\n";
   for (const auto& m : head) {
     md += "| " + m + " |";

@@ -63,6 +63,7 @@ std::vector<std::string> Columns(const Experiment& e) {
     for (const char* m : {"policy_loss", "value_loss", "entropy", "kl", "bonus"}) c.push_back(m);
   if (e.agent.comm.mode == "gate")
     for (const char* m : {"comm_rate", "message_kl"}) c.push_back(m);
+  if (e.agent.comm.signal_coef > 0) c.push_back("utterance_info");
   for (const auto& es : e.eval_scenarios) {
     const std::string p = "eval/" + es.label + "/";
     c.push_back(p + "return");
@@ -102,6 +103,7 @@ std::unique_ptr<agents::Trainer> MakeTrainer(const Experiment& e, uint64_t seed,
   }
   if (e.agent.comm.mode == "gate")
     t->SetGoalFilter(std::make_shared<comm::MessageGate>(MessageBlocks(e.scenario), e.agent.comm.tau));
+  if (e.agent.comm.signal_coef > 0) t->SetSignalling(e.agent.comm.signal_coef);
   const auto& b = e.agent.bonus;
   if (b.type == "count") t->SetBonus(std::make_shared<agents::CountBonus>(b.beta));
   if (b.type == "infobot") t->SetBonus(agents::InfoBotBonus::FromCheckpoint(b.checkpoint, io.shape(), b.beta));

@@ -185,3 +185,30 @@ TEST_CASE("InfoBot bonus: a frozen encoder from a checkpoint, KL / sqrt(c)", "[b
   CHECK_THROWS_WITH(InfoBotBonus::FromCheckpoint(path, other, 1.0), Catch::Contains("was trained on observations/goals"));
   std::remove(path.c_str());
 }
+
+TEST_CASE("positive signalling: the utterance information is H(mean p) - mean H(p)", "[trainer][comm]") {
+  auto s = scenarios::MakeScenario("particles/reference");
+  scenarios::VectorEnv env(s, 2, 0);
+  torch::manual_seed(0);
+  Policy policy(testing::ShapeOf(env), NetworkOptions{});
+  A2COptions o;
+  A2C a2c(env, policy, o);
+  a2c.SetSignalling(0.1);
+  const int V = static_cast<int>(s->info().agents[0].discrete_actions.nvec()[1]);  // [move, utterance]
+  auto dist = [&](const torch::Tensor& utter_logits) {
+    const int64_t n = utter_logits.size(0);
+    return ActionDistribution({5, V}, torch::cat({torch::zeros({n, 5}), utter_logits}, 1), torch::Tensor(),
+                              torch::Tensor());
+  };
+  // Every row the same distribution: no information, whatever its entropy.
+  CHECK(a2c.UtteranceInformation(dist(torch::randn({1, V}).repeat({6, 1}))).item<double>() == Approx(0).margin(1e-5));
+  // Three rows each certain of a different symbol: log 3 nats.
+  auto certain = torch::full({3, V}, -30.f);
+  for (int r = 0; r < 3; ++r) certain[r][r] = 30.f;
+  CHECK(a2c.UtteranceInformation(dist(certain)).item<double>() == Approx(std::log(3.0)).margin(1e-4));
+  // A run step with signalling reports the statistic.
+  const auto st = a2c.Update();
+  bool found = false;
+  for (const auto& [name, v] : st.filter_stats) found |= name == "utterance_info" && std::isfinite(v) && v >= -1e-6;
+  CHECK(found);
+}

@@ -126,6 +126,9 @@ TEST_CASE("bad experiment files: one clear message each", "[experiment]") {
       // 30. the listener gate on a scenario without messages
       {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"comm": {"mode": "gate"}}})",
        "/agent/comm/mode: the gate withholds messages received on the goal channel, and gridworld/tmaze's goal channel holds none"},
+      // 31a. positive signalling with another trainer
+      {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"algorithm": "ppo", "comm": {"signal_coef": 0.1}}})",
+       "/agent/comm/signal_coef: positive signalling is implemented for a2c only (algorithm is \"ppo\")"},
       // 31. a gate threshold without the gate
       {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"comm": {"tau": 0.1}}})",
        "/agent/comm/tau: tau is the gate's threshold; it needs \"mode\": \"gate\""},

@@ -40,6 +40,8 @@ TEST_CASE("report: mean, sample std and the t-interval over seeds, with referenc
   // Variant b: one complete run (no interval) and one interrupted run (left out).
   Summary(root / "b" / "seed-0", "complete", {{"success", 0.7}});
   Summary(root / "b" / "seed-1", "interrupted", {{"success", 0.0}});
+  // Variant c reports other metrics than a (a random-policy variant has no KL): its runs still count.
+  Summary(root / "c" / "seed-0", "complete", {{"return", 5.0}});
   const ReportResult r = WriteReport(root.string());
   const MetricStats* a = nullptr;
   const MetricStats* b = nullptr;
@@ -68,6 +70,7 @@ TEST_CASE("report: mean, sample std and the t-interval over seeds, with referenc
   CHECK_THAT(csv, Catch::Contains(",0.81,InfoBot Table 2"));
   CHECK_THAT(r.markdown, Catch::Contains("| success | 0.5 ± 0.3606 ["));
   CHECK_THAT(r.markdown, Catch::Contains("*paper 0.81*"));
+  CHECK_THAT(r.markdown, Catch::Contains("| runs | 3 | 1 | 1 |"));
   CHECK(StudentT95(1) == 12.706);
   CHECK(StudentT95(1000) == 1.96);
   REQUIRE_THROWS_WITH(WriteReport((root / "nothing").string()), Catch::Contains("no experiment folder"));
