@@ -48,6 +48,16 @@ int RunStack(const torch::nn::Sequential& seq, const float* x, int n, int in, in
   return ld;
 }
 
+// Rows [h, g] (n rows, D + G wide) into out.
+void ConcatRows(const float* h, int D, const float* g, int G, int n, std::vector<float>& out) {
+  out.resize(static_cast<size_t>(n) * (D + G));
+  for (int r = 0; r < n; ++r) {
+    float* row = out.data() + static_cast<size_t>(r) * (D + G);
+    std::copy(h + static_cast<size_t>(r) * D, h + static_cast<size_t>(r + 1) * D, row);
+    std::copy(g + static_cast<size_t>(r) * G, g + static_cast<size_t>(r + 1) * G, row + D);
+  }
+}
+
 }  // namespace
 
 Json NetworkShape::ToJson() const {
@@ -185,13 +195,7 @@ PolicyOutput PolicyImpl::Infer(const torch::Tensor& obs, const torch::Tensor& go
   torch::Tensor gc;
   if (G > 0) {
     gc = goal.to(torch::kFloat32).contiguous();
-    hg_.resize(static_cast<size_t>(n) * (D + G));
-    const float* g = gc.data_ptr<float>();
-    for (int r = 0; r < n; ++r) {
-      std::copy(h + static_cast<size_t>(r) * D, h + static_cast<size_t>(r + 1) * D, hg_.data() + static_cast<size_t>(r) * (D + G));
-      std::copy(g + static_cast<size_t>(r) * G, g + static_cast<size_t>(r + 1) * G,
-                hg_.data() + static_cast<size_t>(r) * (D + G) + D);
-    }
+    ConcatRows(h, D, gc.data_ptr<float>(), G, n, hg_);
   }
   const float* hg = G > 0 ? hg_.data() : h;  // [h, g] rows, D + G wide
   torch::Tensor kl = torch::zeros({n});
@@ -264,13 +268,7 @@ torch::Tensor PolicyImpl::InferValue(const torch::Tensor& obs, const torch::Tens
   std::vector<float>& hg = hz_;  // free here (Infer has finished with it)
   if (G > 0) {
     gc = goal.to(torch::kFloat32).contiguous();
-    const float* g = gc.data_ptr<float>();
-    hg.resize(static_cast<size_t>(n) * (D + G));
-    for (int r = 0; r < n; ++r) {
-      std::copy(h + static_cast<size_t>(r) * D, h + static_cast<size_t>(r + 1) * D, hg.data() + static_cast<size_t>(r) * (D + G));
-      std::copy(g + static_cast<size_t>(r) * G, g + static_cast<size_t>(r + 1) * G,
-                hg.data() + static_cast<size_t>(r) * (D + G) + D);
-    }
+    ConcatRows(h, D, gc.data_ptr<float>(), G, n, hg);
   }
   const float* c = nullptr;
   const int cw = RunStack(critic_, G > 0 ? hg.data() : h, n, D + G, D + G, c_, d_, &c);
