@@ -4,7 +4,8 @@
 //   infobot validate FILE            check an experiment file; print each variant's resolved config
 //   infobot run FILE [...]           run the experiment: variants x seeds, in parallel, with report
 //   infobot eval CHECKPOINT [...]    evaluate a trained checkpoint (on its scenario or another)
-//   infobot render TARGET [...]      PNG frames and a GIF of episodes (scenario name or JSON file)
+//   infobot render TARGET [...]      PNG frames and a GIF of episodes (scenario name or JSON file;
+//                                    --checkpoint plays a trained policy)
 //   infobot heatmap CHECKPOINT [...] decision-state maps of a trained grid agent (KL and visits per cell)
 //   infobot report EXPERIMENT_DIR    the comparison table (Markdown, CSV) and learning curves
 //   infobot train RUN_DIR [--resume] one run (what `run` starts per job; usable by hand)
@@ -17,6 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <climits>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
@@ -103,14 +105,18 @@ int main(int argc, char** argv) {
   eval->add_option("--episodes", eval_episodes, "episodes")->check(CLI::Range(1, 1000000));
   eval->add_flag("--stochastic", eval_stochastic, "sample actions (default: greedy, the bottleneck's mean)");
 
-  auto* render = app.add_subcommand("render", "write PNG frames and an animated GIF of episodes (random policy)");
-  std::string render_target;
+  auto* render = app.add_subcommand("render", "write PNG frames and an animated GIF of episodes (random or trained policy)");
+  std::string render_target, render_ckpt;
   std::vector<std::string> render_params;
   infobot::runner::RenderOptions ro;
-  bool no_png = false;
+  bool no_png = false, render_greedy = false;
   int64_t render_seed = 0;
-  render->add_option("TARGET", render_target, "a scenario name (infobot list) or an experiment/scenario JSON file")
-      ->required();
+  render->add_option("TARGET", render_target,
+                     "a scenario name (infobot list) or an experiment/scenario JSON file; with --checkpoint, "
+                     "optional (default: the run's scenario)");
+  render->add_option("--checkpoint", render_ckpt, "play this trained policy (runs/.../checkpoints/latest.pt) instead "
+                                                  "of the random one");
+  render->add_flag("--greedy", render_greedy, "with --checkpoint: mode actions and the bottleneck's mean");
   render->add_option("--param,-p", render_params, "scenario parameter override name=value (repeatable)");
   render->add_option("--out", ro.out_dir, "output folder (default renders/<scenario>)");
   render->add_option("--seed", render_seed, "seed (the episode instance 0 of a run with this seed starts with)")
@@ -204,18 +210,26 @@ int main(int argc, char** argv) {
       if (std::system(cmd.c_str()) != 0)
         std::cerr << "infobot: plots skipped (scripts/plot needs Debian's python3-matplotlib: scripts/setup installs it)\n";
     } else if (*render) {
-      const auto scenario = infobot::runner::ScenarioFromTarget(render_target, render_params);
-      if (ro.out_dir.empty()) {
-        std::string name = scenario->info().name;
-        for (char& c : name)
-          if (c == '/') c = '_';
-        ro.out_dir = "renders/" + name;
-      }
       ro.seed = static_cast<uint64_t>(render_seed);
       ro.pngs = !no_png;
-      const auto r = infobot::runner::RenderEpisodes(scenario, ro);
-      std::cout << "wrote " << r.gif << " (" << r.frames << " frames)";
-      if (!r.pngs.empty()) std::cout << " and " << r.pngs.size() << " PNG frames in " << ro.out_dir;
+      infobot::runner::RenderResult r;
+      if (!render_ckpt.empty()) {
+        r = infobot::runner::RenderCheckpoint(render_ckpt, render_target, render_params, render_greedy, ro);
+      } else {
+        if (render_target.empty()) throw infobot::ConfigError("TARGET", "name a scenario or a JSON file (or pass --checkpoint)");
+        if (render_greedy) throw infobot::ConfigError("--greedy", "only with --checkpoint (the random policy has no mode)");
+        const auto scenario = infobot::runner::ScenarioFromTarget(render_target, render_params);
+        if (ro.out_dir.empty()) {
+          std::string name = scenario->info().name;
+          for (char& c : name)
+            if (c == '/') c = '_';
+          ro.out_dir = "renders/" + name;
+        }
+        r = infobot::runner::RenderEpisodes(scenario, ro);
+      }
+      std::cout << "wrote " << r.gif << " (" << r.frames << " frames, " << r.actor << ")";
+      if (!r.pngs.empty())
+        std::cout << " and " << r.pngs.size() << " PNG frames in " << std::filesystem::path(r.gif).parent_path().string();
       std::cout << "\n";
       for (size_t e = 0; e < r.returns.size(); ++e)
         std::cout << "episode " << e << ": return " << r.returns[e] << " (mean over agents)\n";

@@ -51,7 +51,18 @@ RenderResult RenderEpisodes(const scenarios::ScenarioPtr& scenario, const Render
   io.goal = goal.data();
   io.reward = reward.data();
   io.metrics = metrics.data();
-  RandomPolicy policy(info, SeedFor(o.seed, 1u << 30));
+  // The default actor: uniform random actions.
+  class Random : public ActionSource {
+   public:
+    Random(const ScenarioInfo& info, uint64_t seed) : policy_(info, seed) {}
+    void Act(const float*, const float*, int32_t* d, float* c) override { policy_.Act(d, c); }
+    std::string Name() const override { return "random policy"; }
+
+   private:
+    RandomPolicy policy_;
+  } random(info, SeedFor(o.seed, 1u << 30));
+  ActionSource* actor = o.actor ? o.actor : &random;
+  io.delivery = actor->Delivery();
 
   render::Canvas canvas(o.size, o.size);
   // Written under a temporary name and renamed when complete: a failed render leaves no half GIF.
@@ -59,6 +70,7 @@ RenderResult RenderEpisodes(const scenarios::ScenarioPtr& scenario, const Render
   render::GifWriter gif(gif_tmp, o.size, o.size, std::max(1, o.frame_ms / 10));
   RenderResult result;
   result.gif = gif_path;
+  result.actor = actor->Name();
   auto frame = [&] {
     INFOBOT_CHECK(env->Render(canvas));
     gif.AddFrame(canvas);
@@ -73,11 +85,12 @@ RenderResult RenderEpisodes(const scenarios::ScenarioPtr& scenario, const Render
   };
   for (int e = 0; e < o.episodes; ++e) {
     env->Reset(io);
+    actor->EpisodeStart();
     frame();
     double ret = 0;
     for (int t = 0; t < info.max_episode_steps; ++t) {
       if (o.max_frames > 0 && result.frames >= o.max_frames) break;
-      policy.Act(disc.data(), cont.data());
+      actor->Act(obs.data(), goal.data(), disc.data(), cont.data());
       const bool terminated = env->Step(io);
       for (float r : reward) ret += r / info.num_agents();
       frame();

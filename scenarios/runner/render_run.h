@@ -1,9 +1,10 @@
 // scenarios/runner/render_run.h — `infobot render`: play episodes of a scenario and write each
 // state as a PNG frame plus one animated GIF, drawn by the scenario's own Env::Render.
 //
-// The policy is uniform random for now (trained policies will come through checkpoints once the
-// runner loads them). The environment is seeded as instance 0 of a VectorEnv with the same seed, so
-// a render shows exactly the episode a run with that seed starts with.
+// The actions come from RenderOptions::actor: a trained policy (`infobot render --checkpoint`, see
+// train_run.h) or, by default, the uniform random policy. The environment is seeded as instance 0
+// of a VectorEnv with the same seed, so a render shows exactly the episode a run with that seed
+// starts with.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +15,18 @@
 
 namespace infobot::runner {
 
+// Chooses one instance's actions from its observation and goal rows (EnvIO layout: agent after
+// agent). The random policy is the default; train_run.cpp adapts a trained policy.
+class ActionSource {
+ public:
+  virtual ~ActionSource() = default;
+  virtual void EpisodeStart() {}
+  virtual void Act(const float* obs, const float* goal, int32_t* discrete, float* continuous) = 0;
+  // The delivery mask to step with (EnvIO::delivery), or nullptr for "deliver everything".
+  virtual const uint8_t* Delivery() const { return nullptr; }
+  virtual std::string Name() const = 0;  // "random policy", "checkpoint ... (greedy)"
+};
+
 struct RenderOptions {
   std::string out_dir;  // created if missing
   uint64_t seed = 0;
@@ -23,6 +36,7 @@ struct RenderOptions {
   int frame_ms = 150;   // GIF delay per frame
   bool pngs = true;     // also write frame_NNN.png
   bool force = false;   // overwrite an earlier render in out_dir
+  ActionSource* actor = nullptr;  // nullptr: the uniform random policy
 };
 
 struct RenderResult {
@@ -30,6 +44,7 @@ struct RenderResult {
   std::string gif;
   int frames = 0;
   std::vector<double> returns;  // per episode, mean over agents
+  std::string actor;            // ActionSource::Name() of what chose the actions
 };
 
 // Throws ConfigError when the scenario has no renderer (path "TARGET") or out_dir already holds a

@@ -398,6 +398,80 @@ void EvalCheckpoint(const std::string& checkpoint, const std::string& scenario_t
   Describe(checkpoint, l, r, out);
 }
 
+namespace {
+
+// A trained policy choosing the actions of one instance (all its agents, one row each), for
+// `infobot render --checkpoint`.
+class PolicyActor : public ActionSource {
+ public:
+  PolicyActor(const LoadedCheckpoint& l, std::string name)
+      : policy_(l.trainer->policy()), info_(l.scenario->info()), greedy_(l.options.greedy),
+        filter_(l.options.filter), name_(std::move(name)),
+        gen_(at::detail::createCPUGenerator(SeedFor(l.options.seed, 78))) {
+    const auto& a = info_.agents[0];
+    shape_.push_back(info_.num_agents());
+    for (int d : a.observation.shape()) shape_.push_back(d);
+    if (l.options.withhold_messages) delivery_.assign(static_cast<size_t>(info_.num_agents()) * info_.num_agents(), 0);
+  }
+  void EpisodeStart() override {
+    if (policy_->recurrent()) hidden_ = torch::zeros({info_.num_agents(), policy_->hidden_size()});
+  }
+  void Act(const float* obs, const float* goal, int32_t* discrete, float* continuous) override {
+    torch::NoGradGuard no_grad;
+    const int A = info_.num_agents(), G = info_.agents[0].goal.size();
+    const auto o = torch::from_blob(const_cast<float*>(obs), shape_).clone();
+    auto g = torch::from_blob(const_cast<float*>(goal), {A, G}).clone();
+    if (filter_) g = filter_->Apply(*policy_, o, g, hidden_);
+    torch::Tensor eps;
+    if (!greedy_ && policy_->has_bottleneck()) eps = at::normal(0.0, 1.0, {A, policy_->z_dim()}, gen_);
+    auto out = policy_->Infer(o, g, hidden_, eps, /*with_value=*/false);
+    if (policy_->recurrent()) hidden_ = out.hidden;
+    torch::Tensor d, c;
+    if (greedy_)
+      out.dist.Mode(&d, &c);
+    else
+      out.dist.Sample(gen_, &d, &c);
+    for (int a = 0; a < A; ++a) {
+      const int nd = info_.agents[a].discrete_actions.size(), nc = info_.agents[a].continuous_actions.size();
+      for (int k = 0; k < nd; ++k) discrete[info_.discrete_offset(a) + k] = static_cast<int32_t>(d[a][k].item<int64_t>());
+      for (int k = 0; k < nc; ++k) continuous[info_.continuous_offset(a) + k] = c[a][k].item<float>();
+    }
+  }
+  const uint8_t* Delivery() const override { return delivery_.empty() ? nullptr : delivery_.data(); }
+  std::string Name() const override { return name_; }
+
+ private:
+  agents::Policy policy_;
+  const scenarios::ScenarioInfo& info_;
+  bool greedy_;
+  std::shared_ptr<agents::GoalFilter> filter_;
+  std::string name_;
+  at::Generator gen_;
+  std::vector<int64_t> shape_;
+  std::vector<uint8_t> delivery_;
+  torch::Tensor hidden_;
+};
+
+}  // namespace
+
+RenderResult RenderCheckpoint(const std::string& checkpoint, const std::string& scenario_target,
+                              const std::vector<std::string>& params, bool greedy, RenderOptions options) {
+  LoadedCheckpoint l = LoadForEvaluation(checkpoint, scenario_target, params, 1, greedy);
+  // The same spaces as the policy's, or a clear error (as evaluation gives).
+  scenarios::VectorEnv probe(l.scenario, 1, 0);
+  agents::EnvTensors io(probe);
+  if (io.shape().ToJson() != l.trainer->policy()->shape().ToJson())
+    throw RuntimeError("cannot play this checkpoint on " + l.scenario->info().name + ": its spaces " +
+                       io.shape().ToJson().dump() + " differ from the policy's " +
+                       l.trainer->policy()->shape().ToJson().dump());
+  if (options.out_dir.empty()) options.out_dir = (fs::path(checkpoint).parent_path().parent_path() / "render").string();
+  PolicyActor actor(l, "checkpoint " + checkpoint + " (" + l.e.name + "/" + l.e.variant + ", " +
+                           std::to_string(l.trainer->env_steps()) + " env steps, " +
+                           (greedy ? "greedy" : "sampling") + ")");
+  options.actor = &actor;
+  return RenderEpisodes(l.scenario, options);
+}
+
 void HeatmapCheckpoint(const std::string& checkpoint, const std::string& scenario_target,
                        const std::vector<std::string>& params, int episodes, bool greedy, HeatmapOptions ho,
                        std::ostream& out) {

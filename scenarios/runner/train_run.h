@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "scenarios/runner/heatmap.h"
+#include "scenarios/runner/render_run.h"
 
 namespace infobot::runner {
 
@@ -32,6 +33,12 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
 // or on `scenario_target` (a name or JSON file, with `params` overrides) for `episodes` episodes.
 void EvalCheckpoint(const std::string& checkpoint, const std::string& scenario_target,
                     const std::vector<std::string>& params, int episodes, bool greedy, std::ostream& out);
+
+// `infobot render --checkpoint CHECKPOINT`: the trained policy plays the episodes of RenderEpisodes
+// (render_run.h) on its run's scenario (with `params`) or `scenario_target`; sampling as in
+// training unless `greedy`. options.out_dir defaults to <run>/render.
+RenderResult RenderCheckpoint(const std::string& checkpoint, const std::string& scenario_target,
+                              const std::vector<std::string>& params, bool greedy, RenderOptions options);
 
 // `infobot heatmap CHECKPOINT`: plays `episodes` evaluation episodes like EvalCheckpoint and writes
 // the decision-state maps of heatmap.h (per-cell mean KL and visits, the KL per kind of cell) into

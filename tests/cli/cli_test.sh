@@ -40,13 +40,13 @@ check help 0 "Usage" -- "$bin" run --help
 echo '{"name": "tiny", "scenario": {"name": "gridworld/tmaze"}, "budget": {"env_steps": 400, "num_envs": 4}, "seeds": 2}' >"$tmp/tiny.json"
 check run-random 0 "default/seed-1 *complete" -- "$bin" run "$tmp/tiny.json" --out "$tmp/runs"
 check run-random-report 0 "| return |" -- cat "$tmp/runs/tiny/report.md"
-check render 0 "episode.gif (9 frames)" -- "$bin" render particles/mordatch --max-frames 9 --out "$tmp/r"
+check render 0 "episode.gif (9 frames, random policy)" -- "$bin" render particles/mordatch --max-frames 9 --out "$tmp/r"
 if [ "$(head -c 6 "$tmp/r/episode.gif" 2>/dev/null)" != "GIF89a" ] || [ ! -s "$tmp/r/frame_008.png" ]; then
   echo "FAIL render-files: no GIF89a or no 9th frame"; fail=1; else echo "ok   render-files"; fi
 check render-no-overwrite 2 "already holds a render" -- "$bin" render particles/mordatch --out "$tmp/r"
 check render-force 0 "episode.gif" -- "$bin" render particles/reference --no-png --force --out "$tmp/r"
 for grid in tmaze multiroom findobj pacman ascii; do
-  check "render-$grid" 0 "episode.gif (6 frames)" -- "$bin" render gridworld/$grid --max-frames 6 --no-png --out "$tmp/g-$grid"
+  check "render-$grid" 0 "episode.gif (6 frames, random policy)" -- "$bin" render gridworld/$grid --max-frames 6 --no-png --out "$tmp/g-$grid"
 done
 check render-ascii-map 0 "episode.gif" -- "$bin" render gridworld/ascii -p 'map=#####|#>.G#|#####' --no-png --out "$tmp/g-map"
 check render-ascii-bad-map 2 "unknown cell '?' at row 1, column 2" -- "$bin" render gridworld/ascii -p 'map=#####|#>?G#|#####' --out "$tmp/g-bad"

@@ -121,6 +121,13 @@ now=$($py -c "import json; print(json.load(open('$sum'))['env_steps'])")
 "$bin" heatmap runs/cli_run/infobot/seed-0/checkpoints/latest.pt --episodes 5 --force --out hm2 >h3.out 2>h3.err &&
   [ -s hm2/visits.png ] && ok heatmap-out || bad heatmap-out h3.out h3.err
 
+# 6c. render a trained policy: its own scenario by default, a clear error on other spaces.
+"$bin" render --checkpoint runs/cli_run/infobot/seed-0/checkpoints/latest.pt --greedy --episodes 2 --no-png >rc.out 2>rc.err &&
+  grep -q "checkpoint runs/cli_run/infobot/seed-0/checkpoints/latest.pt" rc.out &&
+  [ -s runs/cli_run/infobot/seed-0/render/episode.gif ] && ok render-checkpoint || bad render-checkpoint rc.out rc.err
+"$bin" render --checkpoint runs/cli_run/infobot/seed-0/checkpoints/latest.pt -p corridor_length=6 --out rc2 >rc2.out 2>rc2.err; rc=$?
+[ $rc = 1 ] && grep -q "differ from the policy's" rc2.err && ok render-checkpoint-shape || bad render-checkpoint-shape rc2.err
+
 # 7. Faults: an unwritable output folder, a report of nothing, a bad variant name.
 "$bin" run exp.json --out /proc/infobot >u.out 2>u.err; rc=$?
 [ $rc = 1 ] && [ "$(wc -l <u.err)" = 1 ] && grep -q "cannot create the run folder" u.err && ok unwritable || bad unwritable u.err
