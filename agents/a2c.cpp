@@ -97,8 +97,16 @@ UpdateStats A2C::Update() {
   }
 
   // 3. One gradient step on the whole rollout (same bottleneck noise as the rollout).
-  const auto out = policy_->Sequence(torch::stack(obs), torch::stack(goal), h0, torch::stack(starts),
-                                     policy_->has_bottleneck() ? torch::stack(eps) : torch::Tensor());
+  const auto obs_seq = torch::stack(obs), goal_seq = torch::stack(goal), starts_seq = torch::stack(starts);
+  const auto eps_seq = policy_->has_bottleneck() ? torch::stack(eps) : torch::Tensor();
+  auto out = policy_->Sequence(obs_seq, goal_seq, h0, starts_seq, eps_seq);
+  if (differentiable_) {
+    // The same forward pass again, on messages whose gradient reaches the speakers' utterance
+    // heads of the step before (straight-through: the values are the delivered one-hot symbols).
+    const auto probs = out.dist.log_probs()[utterance_component_].exp().view({T, N, -1});
+    const auto said = torch::stack(disc).select(-1, utterance_component_);
+    out = policy_->Sequence(obs_seq, StraightThrough(goal_seq, probs, said), h0, starts_seq, eps_seq);
+  }
   const auto flat_d = disc[0].defined() ? torch::cat(disc) : torch::Tensor();
   const auto flat_c = cont[0].defined() ? torch::cat(cont) : torch::Tensor();
   const auto log_prob = out.dist.LogProb(flat_d, flat_c);

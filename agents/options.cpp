@@ -86,6 +86,7 @@ Json AgentConfig::ToJson() const {
   j["comm"] = Json{{"mode", comm.mode}};
   if (comm.mode == "gate") j["comm"]["tau"] = comm.tau;
   if (comm.signal_coef != 0) j["comm"]["signal_coef"] = comm.signal_coef;
+  if (comm.differentiable) j["comm"]["differentiable"] = true;
   j["bonus"] = Json{{"type", bonus.type}};
   if (bonus.type != "none") j["bonus"]["beta"] = bonus.beta;
   if (bonus.type == "infobot") j["bonus"]["checkpoint"] = bonus.checkpoint;
@@ -139,6 +140,13 @@ AgentConfig AgentConfig::FromJson(const Json& j, const std::string& path) {
     c.comm.mode = q.Choice("mode", c.comm.mode, {"on", "off", "gate"});
     c.comm.tau = q.Float("tau", c.comm.tau, 0.0, 1e6);
     c.comm.signal_coef = q.Float("signal_coef", c.comm.signal_coef, 0.0, 100.0);
+    c.comm.differentiable = q.Bool("differentiable", c.comm.differentiable);
+    if (c.comm.differentiable && c.algorithm != "a2c")
+      throw ConfigError(q.PathOf("differentiable"), "the differentiable channel is implemented for a2c only (algorithm is \"" +
+                                                        c.algorithm + "\")");
+    if (c.comm.differentiable && c.comm.mode != "on")
+      throw ConfigError(q.PathOf("differentiable"), "needs \"mode\": \"on\" (messages delivered), got \"" +
+                                                        c.comm.mode + "\"");
     if (c.comm.signal_coef != 0 && c.algorithm != "a2c")
       throw ConfigError(q.PathOf("signal_coef"), "positive signalling is implemented for a2c only (algorithm is \"" +
                                                      c.algorithm + "\")");

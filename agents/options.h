@@ -97,6 +97,11 @@ struct CommOptions {
   // I(utterance; state) that rewards utterances which differ between states and are confident in
   // each. 0 (default) leaves training as in the paper.
   double signal_coef = 0.0;
+  // A2C only: let the listeners' losses reach the speakers' utterance heads through the messages,
+  // with the straight-through estimator (the listener still reads the one-hot symbol that was
+  // delivered; the gradient flows into the speaker's utterance probabilities, as a Gumbel-softmax
+  // straight-through channel or DIAL does). Needs messages on the goal channel.
+  bool differentiable = false;
 };
 
 // The "agent" block of an experiment file.

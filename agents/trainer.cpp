@@ -211,6 +211,47 @@ void Trainer::SetSignalling(double coef) {
   signal_coef_ = utterance_component_ >= 0 ? coef : 0.0;
 }
 
+void Trainer::SetDifferentiableMessages(bool on) {
+  differentiable_ = false;
+  if (!on) return;
+  const auto& info = env_.info();
+  const int A = info.num_agents();
+  const auto& a0 = info.agents[0];
+  SetSignalling(signal_coef_);  // resolves the shared utterance component (keeps the coefficient)
+  const int V = a0.message_blocks > 0 ? a0.goal.size() / a0.message_blocks : 0;
+  bool ok = utterance_component_ >= 0 && a0.message_blocks == A - 1 && V > 0 && V * (A - 1) == a0.goal.size();
+  for (const auto& a : info.agents) ok = ok && a.goal.size() == a0.goal.size() && a.message_blocks == a0.message_blocks;
+  if (!ok)
+    throw ConfigError("/agent/comm/differentiable",
+                      info.name + "'s goal channel is not one message block per other agent with a shared utterance "
+                                  "head (messages on the goal channel, e.g. message_channel \"goal\")");
+  std::vector<int64_t> speakers;
+  for (int i = 0; i < A; ++i)
+    for (int k = 0; k < A; ++k)
+      if (k != i) speakers.push_back(k);
+  block_speaker_ = torch::tensor(speakers, torch::kInt64);
+  differentiable_ = true;
+}
+
+torch::Tensor Trainer::StraightThrough(const torch::Tensor& goal, const torch::Tensor& utter_probs,
+                                       const torch::Tensor& said) const {
+  const auto& info = env_.info();
+  const int64_t A = info.num_agents(), T = goal.size(0), N = goal.size(1), E = N / A;
+  const int64_t V = info.agents[0].goal.size() / (A - 1);
+  if (T < 2) return goal;
+  // The symbols' probabilities (silence, when there is one, is the last value and reads as zeros).
+  const auto p = utter_probs.narrow(-1, 0, V).view({T, E, A, V});
+  const auto st = p - p.detach();                                            // value 0, gradient 1
+  const auto blocks = st.index_select(2, block_speaker_).view({T, E, A, A - 1, V});  // by listener
+  const auto said_hot = torch::one_hot(said.clamp(0, V).view({T, E, A}), V + 1).narrow(-1, 0, V).to(goal.dtype());
+  const auto said_blocks = said_hot.index_select(2, block_speaker_).view({T, E, A, A - 1, V});
+  const auto g = goal.view({T, E, A, A - 1, V});
+  // Block (t, listener, speaker) carries the speaker's symbol of step t - 1 when it equals it.
+  const auto delivered = (g.narrow(0, 1, T - 1) * said_blocks.narrow(0, 0, T - 1)).sum(-1, true);
+  const auto corr = delivered * blocks.narrow(0, 0, T - 1);
+  return torch::cat({goal.narrow(0, 0, 1), (g.narrow(0, 1, T - 1) + corr).view({T - 1, N, (A - 1) * V})}, 0);
+}
+
 torch::Tensor Trainer::UtteranceInformation(const ActionDistribution& dist) const {
   INFOBOT_CHECK(utterance_component_ >= 0);
   const auto& lp = dist.log_probs()[utterance_component_];  // [rows, V]

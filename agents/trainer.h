@@ -117,6 +117,15 @@ class Trainer {
   // Positive signalling (CommOptions::signal_coef) on the scenario's utterance component; A2C uses
   // it. Ignored (0) when the agents do not speak.
   void SetSignalling(double coef);
+  // CommOptions::differentiable: A2C builds straight-through messages (see StraightThrough).
+  // Throws a ConfigError when the scenario's goal channel is not exactly its message blocks.
+  void SetDifferentiableMessages(bool on);
+  // goal [T, N, G] with, for every message block that holds the one-hot symbol its speaker said on
+  // the step before (delivered, same episode), p - p.detach() added: the same values, with a
+  // gradient path into the speaker's utterance probabilities `utter_probs` [T, N, U] of that step.
+  // `said` [T, N]: the utterance each row chose. Rows are instance-major (instance * agents + agent).
+  torch::Tensor StraightThrough(const torch::Tensor& goal, const torch::Tensor& utter_probs, const torch::Tensor& said) const;
+  int utterance_component() const { return utterance_component_; }
   // H(mean over rows of the utterance distribution) - mean over rows of its entropy: [] (scalar).
   torch::Tensor UtteranceInformation(const ActionDistribution& dist) const;
   // Replaces the scenario's goal channel by the value-buffer goal, re-selected every
@@ -167,6 +176,8 @@ class Trainer {
   std::shared_ptr<GoalFilter> filter_;
   double signal_coef_ = 0;
   int utterance_component_ = -1;
+  bool differentiable_ = false;
+  torch::Tensor block_speaker_;  // [A * (A - 1)]: the speaker of each listener's message block
   // The goal the policy acts on: the filter's output when there is one.
   torch::Tensor Filtered(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
                          bool count = true);

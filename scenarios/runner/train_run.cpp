@@ -104,6 +104,7 @@ std::unique_ptr<agents::Trainer> MakeTrainer(const Experiment& e, uint64_t seed,
   if (e.agent.comm.mode == "gate")
     t->SetGoalFilter(std::make_shared<comm::MessageGate>(MessageBlocks(e.scenario), e.agent.comm.tau));
   if (e.agent.comm.signal_coef > 0) t->SetSignalling(e.agent.comm.signal_coef);
+  if (e.agent.comm.differentiable) t->SetDifferentiableMessages(true);
   const auto& b = e.agent.bonus;
   if (b.type == "count") t->SetBonus(std::make_shared<agents::CountBonus>(b.beta));
   if (b.type == "infobot") t->SetBonus(agents::InfoBotBonus::FromCheckpoint(b.checkpoint, io.shape(), b.beta));

@@ -212,3 +212,38 @@ TEST_CASE("positive signalling: the utterance information is H(mean p) - mean H(
   for (const auto& [name, v] : st.filter_stats) found |= name == "utterance_info" && std::isfinite(v) && v >= -1e-6;
   CHECK(found);
 }
+
+TEST_CASE("differentiable messages: straight-through values, gradients into the speaker's step before", "[trainer][comm]") {
+  auto s = scenarios::MakeScenario("particles/reference");  // 2 agents, vocab 10, messages on the goal channel
+  scenarios::VectorEnv env(s, 1, 0);
+  torch::manual_seed(0);
+  Policy policy(testing::ShapeOf(env), NetworkOptions{});
+  A2C a2c(env, policy, A2COptions{});
+  a2c.SetDifferentiableMessages(true);
+  const int V = 10, T = 3, N = 2;  // one instance, rows = its two agents
+  // Agent 0 says 3 at t = 0 and agent 1 says 7; at t = 1 each hears the other's symbol; at t = 2
+  // agent 0's message did not arrive (withheld or a new episode).
+  auto said = torch::tensor({{3, 7}, {1, 2}, {4, 5}}, torch::kInt64);
+  auto goal = torch::zeros({T, N, V});
+  goal[1][1][3] = 1;  // listener 1 hears speaker 0's symbol of t = 0
+  goal[1][0][7] = 1;  // listener 0 hears speaker 1's symbol of t = 0
+  goal[2][0][2] = 1;  // listener 0 hears speaker 1's symbol of t = 1; listener 1 hears nothing
+  auto probs = torch::softmax(torch::randn({T, N, V}), -1).requires_grad_(true);
+  const auto out = a2c.StraightThrough(goal, probs, said);
+  CHECK(torch::allclose(out, goal));  // the listeners read exactly what was delivered
+  // The gradient of listener 1's block at t = 1 reaches speaker 0's probabilities at t = 0, and
+  // no delivered-nothing block passes any.
+  out[1][1].sum().backward({}, /*retain_graph=*/true);
+  CHECK(probs.grad()[0][0].abs().sum().item<float>() > 0.5f);
+  CHECK(probs.grad()[0][1].abs().sum().item<float>() == 0.f);
+  CHECK(probs.grad()[1].abs().sum().item<float>() == 0.f);
+  probs.grad().zero_();
+  out[2][1].sum().backward();  // listener 1 at t = 2 heard nothing
+  CHECK(probs.grad().abs().sum().item<float>() == 0.f);
+  // A scenario without message blocks on the goal channel is refused by name.
+  auto t = scenarios::MakeScenario("gridworld/tmaze");
+  scenarios::VectorEnv tenv(t, 1, 0);
+  Policy tp(testing::ShapeOf(tenv), NetworkOptions{});
+  A2C ta(tenv, tp, A2COptions{});
+  CHECK_THROWS_WITH(ta.SetDifferentiableMessages(true), Catch::Contains("/agent/comm/differentiable"));
+}

@@ -129,6 +129,11 @@ TEST_CASE("bad experiment files: one clear message each", "[experiment]") {
       // 31a. positive signalling with another trainer
       {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"algorithm": "ppo", "comm": {"signal_coef": 0.1}}})",
        "/agent/comm/signal_coef: positive signalling is implemented for a2c only (algorithm is \"ppo\")"},
+      // 31b. the differentiable channel with another trainer, or without messages delivered
+      {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"algorithm": "ppo", "comm": {"differentiable": true}}})",
+       "/agent/comm/differentiable: the differentiable channel is implemented for a2c only (algorithm is \"ppo\")"},
+      {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"comm": {"mode": "off", "differentiable": true}}})",
+       "/agent/comm/differentiable: needs \"mode\": \"on\" (messages delivered), got \"off\""},
       // 31. a gate threshold without the gate
       {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"comm": {"tau": 0.1}}})",
        "/agent/comm/tau: tau is the gate's threshold; it needs \"mode\": \"gate\""},
