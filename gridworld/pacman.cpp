@@ -81,6 +81,9 @@ class PacManEnv : public scenarios::Env {
     dist_.assign(static_cast<size_t>(T) * T, -1);
     queue_.resize(static_cast<size_t>(T) * T);
     stack_.resize(static_cast<size_t>(spec.size) * spec.size);
+    stack_tile_.resize(static_cast<size_t>(spec.size) * spec.size);
+    fresh_.assign(static_cast<size_t>(spec.size + 2) * (spec.size + 2), 0);
+    candidates_.resize(static_cast<size_t>(2) * spec.size * spec.size + 1);
   }
 
   void Reset(const EnvIO& io) override {
@@ -175,38 +178,61 @@ class PacManEnv : public scenarios::Env {
   void Generate() {
     const int N = spec_.size, T = spec_.tiles;
     std::fill(wall_.begin(), wall_.end(), uint8_t{1});
-    // Recursive backtracker over nodes; visited nodes are open tiles.
+    // Recursive backtracker over nodes; visited nodes are open tiles. fresh_ marks unvisited nodes
+    // on an (N + 2)^2 grid with a border that never is, so the neighbour mask needs neither bounds
+    // checks nor branches (the mispredicted branches were most of a reset).
+    const int P = N + 2;
+    std::fill(fresh_.begin(), fresh_.end(), uint8_t{0});
+    for (int j = 0; j < N; ++j) std::fill(fresh_.begin() + (j + 1) * P + 1, fresh_.begin() + (j + 1) * P + 1 + N, uint8_t{1});
+    const int step_p[4] = {-P, 1, P, -1};  // up, right, down, left (node grid)
+    const int step_t[4] = {-T, 1, T, -1};  // the same on the tile grid
     int top = 0;
     const int start = static_cast<int>(rng_.UniformInt(static_cast<uint32_t>(N * N)));
-    stack_[top++] = start;
-    Open(start % N, start / N);
-    static constexpr int kDi[4] = {0, 1, 0, -1}, kDj[4] = {-1, 0, 1, 0};
+    stack_[top] = (start / N + 1) * P + start % N + 1;
+    stack_tile_[top++] = (2 * (start / N) + 1) * T + 2 * (start % N) + 1;
+    fresh_[stack_[0]] = 0;
+    wall_[stack_tile_[0]] = 0;
     while (top > 0) {
-      const int node = stack_[top - 1], i = node % N, j = node / N;
-      int options[4], n = 0;
-      for (int k = 0; k < 4; ++k) {
-        const int ni = i + kDi[k], nj = j + kDj[k];
-        if (ni >= 0 && nj >= 0 && ni < N && nj < N && wall_[(2 * nj + 1) * T + 2 * ni + 1]) options[n++] = k;
-      }
-      if (n == 0) {
+      const int p = stack_[top - 1], t = stack_tile_[top - 1];
+      const unsigned mask = fresh_[p - P] | (fresh_[p + 1] << 1) | (fresh_[p + P] << 2) | (fresh_[p - 1] << 3);
+      if (mask == 0) {
         --top;
         continue;
       }
-      const int k = options[rng_.UniformInt(static_cast<uint32_t>(n))];
-      const int ni = i + kDi[k], nj = j + kDj[k];
-      wall_[(2 * j + 1 + kDj[k]) * T + 2 * i + 1 + kDi[k]] = 0;
-      Open(ni, nj);
-      stack_[top++] = nj * N + ni;
+      // The r-th of the unvisited neighbours, uniformly.
+      unsigned r = rng_.UniformInt(static_cast<uint32_t>(__builtin_popcount(mask)));
+      unsigned m = mask;
+      while (r--) m &= m - 1;
+      const int k = __builtin_ctz(m);
+      wall_[t + step_t[k]] = 0;  // the passage
+      const int np = p + step_p[k], nt = t + 2 * step_t[k];
+      fresh_[np] = 0;
+      wall_[nt] = 0;
+      stack_[top] = np;
+      stack_tile_[top++] = nt;
     }
-    // Loops: open each remaining wall between two adjacent nodes with probability `loops`.
+    // Loops: open each remaining wall between two adjacent nodes with probability `loops`. Drawn as
+    // geometric gaps between openings (the same law as one Bernoulli per wall, one draw per opening
+    // instead of one per wall: that was a third of a reset).
     if (spec_.loops > 0) {
+      const double log_q = spec_.loops < 1.0 ? std::log1p(-spec_.loops) : 0.0;
+      auto gap = [&]() -> int64_t {
+        if (spec_.loops >= 1.0) return 0;
+        double u = rng_.Uniform();
+        while (u <= 0.0) u = rng_.Uniform();
+        return static_cast<int64_t>(std::floor(std::log(u) / log_q));
+      };
+      // The closed walls in scan order (row by row, east then south), gathered without branches.
+      int closed = 0;
       for (int j = 0; j < N; ++j)
         for (int i = 0; i < N; ++i) {
-          if (i + 1 < N && wall_[(2 * j + 1) * T + 2 * i + 2] && rng_.Bernoulli(spec_.loops))
-            wall_[(2 * j + 1) * T + 2 * i + 2] = 0;
-          if (j + 1 < N && wall_[(2 * j + 2) * T + 2 * i + 1] && rng_.Bernoulli(spec_.loops))
-            wall_[(2 * j + 2) * T + 2 * i + 1] = 0;
+          const int east = (2 * j + 1) * T + 2 * i + 2, south = (2 * j + 2) * T + 2 * i + 1;
+          candidates_[closed] = east;
+          closed += (i + 1 < N) & wall_[east];
+          candidates_[closed] = south;
+          closed += (j + 1 < N) & wall_[south];
         }
+      for (int64_t k = gap(); k < closed; k += 1 + gap()) wall_[candidates_[k]] = 0;
     }
     const int a = static_cast<int>(rng_.UniformInt(static_cast<uint32_t>(N * N)));
     int g = static_cast<int>(rng_.UniformInt(static_cast<uint32_t>(N * N - 1)));
@@ -217,23 +243,28 @@ class PacManEnv : public scenarios::Env {
     gy_ = 2 * (g / N) + 1;
     steps_ = 0;
   }
-  void Open(int i, int j) { wall_[(2 * j + 1) * spec_.tiles + 2 * i + 1] = 0; }
 
+  // Breadth-first over junction nodes (start and goal are nodes; a passage between two adjacent
+  // nodes is two tiles).
   int ShortestPath() {
-    const int T = spec_.tiles;
-    std::fill(dist_.begin(), dist_.end(), -1);
+    const int N = spec_.size, T = spec_.tiles;
+    std::fill(dist_.begin(), dist_.begin() + N * N, -1);
+    const int start = (y_ / 2) * N + x_ / 2, goal = (gy_ / 2) * N + gx_ / 2;
     int head = 0, tail = 0;
-    queue_[tail++] = y_ * T + x_;
-    dist_[y_ * T + x_] = 0;
+    queue_[tail++] = start;
+    dist_[start] = 0;
+    static constexpr int kDi[4] = {0, 1, 0, -1}, kDj[4] = {-1, 0, 1, 0};
     while (head < tail) {
-      const int c = queue_[head++], x = c % T, y = c / T;
-      if (x == gx_ && y == gy_) return dist_[c];
-      const int nb[4][2] = {{x, y - 1}, {x + 1, y}, {x, y + 1}, {x - 1, y}};
-      for (const auto& q : nb)
-        if (!Wall(q[0], q[1]) && dist_[q[1] * T + q[0]] < 0) {
-          dist_[q[1] * T + q[0]] = dist_[c] + 1;
-          queue_[tail++] = q[1] * T + q[0];
-        }
+      const int c = queue_[head++], i = c % N, j = c / N;
+      if (c == goal) return 2 * dist_[c];
+      for (int k = 0; k < 4; ++k) {
+        const int ni = i + kDi[k], nj = j + kDj[k];
+        if (ni < 0 || nj < 0 || ni >= N || nj >= N || wall_[(2 * j + 1 + kDj[k]) * T + 2 * i + 1 + kDi[k]]) continue;
+        const int n = nj * N + ni;
+        if (dist_[n] >= 0) continue;
+        dist_[n] = dist_[c] + 1;
+        queue_[tail++] = n;
+      }
     }
     return -1;
   }
@@ -272,7 +303,8 @@ class PacManEnv : public scenarios::Env {
 
   const PacMan& spec_;
   std::vector<uint8_t> wall_;
-  std::vector<int> dist_, queue_, stack_;
+  std::vector<int> dist_, queue_, stack_, stack_tile_, candidates_;
+  std::vector<uint8_t> fresh_;
   int x_ = 1, y_ = 1, gx_ = 1, gy_ = 1, steps_ = 0;
 };
 
