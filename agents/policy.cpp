@@ -58,6 +58,16 @@ void ConcatRows(const float* h, int D, const float* g, int G, int n, std::vector
   }
 }
 
+// The critic and value layer on n rows of [h, g] (`width` wide): V [n].
+torch::Tensor CriticRows(const torch::nn::Sequential& critic, torch::nn::LinearImpl& value, const float* hg, int n,
+                         int width, std::vector<float>& a, std::vector<float>& b) {
+  const float* c = nullptr;
+  const int cw = RunStack(critic, hg, n, width, width, a, b, &c);
+  torch::Tensor v = torch::empty({n});
+  fast::Linear(c, n, cw, cw, value.weight.data_ptr<float>(), value.bias.data_ptr<float>(), 1, v.data_ptr<float>(), 1);
+  return v;
+}
+
 }  // namespace
 
 Json NetworkShape::ToJson() const {
@@ -254,7 +264,7 @@ PolicyOutput PolicyImpl::Infer(const torch::Tensor& obs, const torch::Tensor& go
                  mean.data_ptr<float>(), B);
     log_std = log_std_.detach().expand_as(mean);
   }
-  if (with_value) value = InferValue(obs, goal, hidden);
+  if (with_value) value = CriticRows(critic_, *value_, hg, n, D + G, c_, d_);  // the [h, g] rows built above
   return PolicyOutput{ActionDistribution(shape_.nvec, logits, mean, log_std), value, kl, torch::Tensor()};
 }
 
@@ -270,11 +280,7 @@ torch::Tensor PolicyImpl::InferValue(const torch::Tensor& obs, const torch::Tens
     gc = goal.to(torch::kFloat32).contiguous();
     ConcatRows(h, D, gc.data_ptr<float>(), G, n, hg);
   }
-  const float* c = nullptr;
-  const int cw = RunStack(critic_, G > 0 ? hg.data() : h, n, D + G, D + G, c_, d_, &c);
-  torch::Tensor value = torch::empty({n});
-  fast::Linear(c, n, cw, cw, value_->weight.data_ptr<float>(), value_->bias.data_ptr<float>(), 1, value.data_ptr<float>(), 1);
-  return value;
+  return CriticRows(critic_, *value_, G > 0 ? hg.data() : h, n, D + G, c_, d_);
 }
 
 }  // namespace infobot::agents
