@@ -25,7 +25,7 @@ UpdateStats A2C::Update() {
   const int T = options_.n_steps;
   const int64_t N = io_.rows();
   const double gamma = common_.gamma, beta = common_.beta;
-  std::vector<torch::Tensor> obs, goal, eps, disc, cont, rewards, dones, starts, kls;
+  std::vector<torch::Tensor> obs, goal, eps, disc, cont, rewards, dones, starts, kls, labels;
   const torch::Tensor h0 = hidden_.defined() ? hidden_.clone() : torch::Tensor();
   torch::Tensor last_done = torch::zeros({N});
 
@@ -45,6 +45,7 @@ UpdateStats A2C::Update() {
     }
     obs.push_back(obs_);
     goal.push_back(goal_in);
+    if (predicts_goal()) labels.push_back(io_.Labels());  // the speakers' goals at t
     disc.push_back(d);
     cont.push_back(c);
     kls.push_back(kl);
@@ -100,13 +101,20 @@ UpdateStats A2C::Update() {
   const auto obs_seq = torch::stack(obs), goal_seq = torch::stack(goal), starts_seq = torch::stack(starts);
   const auto eps_seq = policy_->has_bottleneck() ? torch::stack(eps) : torch::Tensor();
   auto out = policy_->Sequence(obs_seq, goal_seq, h0, starts_seq, eps_seq);
-  if (differentiable_) {
-    // The same forward pass again, on messages whose gradient reaches the speakers' utterance
-    // heads of the step before (straight-through: the values are the delivered one-hot symbols).
+  torch::Tensor st_goal;  // the messages, straight-through: gradients reach the speakers of t - 1
+  if (differentiable_ || predicts_goal()) {
     const auto probs = out.dist.log_probs()[utterance_component_].exp().view({T, N, -1});
     const auto said = torch::stack(disc).select(-1, utterance_component_);
-    out = policy_->Sequence(obs_seq, StraightThrough(goal_seq, probs, said), h0, starts_seq, eps_seq);
+    st_goal = StraightThrough(goal_seq, probs, said);
   }
+  torch::Tensor prediction_loss;
+  double prediction_accuracy = 0;
+  if (predicts_goal()) {  // the listeners predict each speaker's goal from its message
+    prediction_loss = GoalPredictionLoss(st_goal, torch::stack(labels), &prediction_accuracy);
+    CheckFinite(prediction_loss, "the goal-prediction loss");
+  }
+  // The same forward pass again, on messages whose gradient reaches the speakers' utterance heads.
+  if (differentiable_) out = policy_->Sequence(obs_seq, st_goal, h0, starts_seq, eps_seq);
   const auto flat_d = disc[0].defined() ? torch::cat(disc) : torch::Tensor();
   const auto flat_c = cont[0].defined() ? torch::cat(cont) : torch::Tensor();
   const auto log_prob = out.dist.LogProb(flat_d, flat_c);
@@ -124,6 +132,11 @@ UpdateStats A2C::Update() {
     CheckFinite(info, "the utterance information");
     loss = loss - signal_coef_ * info;
     stats.filter_stats.emplace_back("utterance_info", info.item<double>());
+  }
+  if (prediction_loss.defined()) {
+    loss = loss + predict_coef_ * prediction_loss;
+    stats.filter_stats.emplace_back("goal_prediction", prediction_loss.item<double>());
+    stats.filter_stats.emplace_back("goal_accuracy", prediction_accuracy);
   }
   stats.seconds_forward += Since(t0);
   t0 = Clock::now();

@@ -87,6 +87,7 @@ Json AgentConfig::ToJson() const {
   if (comm.mode == "gate") j["comm"]["tau"] = comm.tau;
   if (comm.signal_coef != 0) j["comm"]["signal_coef"] = comm.signal_coef;
   if (comm.differentiable) j["comm"]["differentiable"] = true;
+  if (comm.predict_goal != 0) j["comm"]["predict_goal"] = comm.predict_goal;
   j["bonus"] = Json{{"type", bonus.type}};
   if (bonus.type != "none") j["bonus"]["beta"] = bonus.beta;
   if (bonus.type == "infobot") j["bonus"]["checkpoint"] = bonus.checkpoint;
@@ -141,6 +142,12 @@ AgentConfig AgentConfig::FromJson(const Json& j, const std::string& path) {
     c.comm.tau = q.Float("tau", c.comm.tau, 0.0, 1e6);
     c.comm.signal_coef = q.Float("signal_coef", c.comm.signal_coef, 0.0, 100.0);
     c.comm.differentiable = q.Bool("differentiable", c.comm.differentiable);
+    c.comm.predict_goal = q.Float("predict_goal", c.comm.predict_goal, 0.0, 100.0);
+    if (c.comm.predict_goal != 0 && c.algorithm != "a2c")
+      throw ConfigError(q.PathOf("predict_goal"), "goal prediction is implemented for a2c only (algorithm is \"" +
+                                                      c.algorithm + "\")");
+    if (c.comm.predict_goal != 0 && c.comm.mode == "off")
+      throw ConfigError(q.PathOf("predict_goal"), "needs messages to predict from; \"mode\" is \"off\" (use \"on\" or \"gate\")");
     if (c.comm.differentiable && c.algorithm != "a2c")
       throw ConfigError(q.PathOf("differentiable"), "the differentiable channel is implemented for a2c only (algorithm is \"" +
                                                         c.algorithm + "\")");

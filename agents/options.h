@@ -102,6 +102,11 @@ struct CommOptions {
   // delivered; the gradient flows into the speaker's utterance probabilities, as a Gumbel-softmax
   // straight-through channel or DIAL does). Needs messages on the goal channel.
   bool differentiable = false;
+  // A2C only: Mordatch & Abbeel's auxiliary goal prediction. A linear head reads each received
+  // message and predicts its speaker's private goal (the scenario's labels); the loss adds
+  // predict_goal times its cross-entropy, computed on straight-through messages so that it also
+  // trains the speakers to name their goal (Trainer::SetGoalPrediction). 0 (default): off.
+  double predict_goal = 0.0;
 };
 
 // The "agent" block of an experiment file.

@@ -70,6 +70,11 @@ torch::Tensor PerAgent(const uint8_t* flags, int B, int A) {
 torch::Tensor EnvTensors::Terminated() const { return PerAgent(env_.terminated(), env_.num_envs(), agents_); }
 torch::Tensor EnvTensors::Truncated() const { return PerAgent(env_.truncated(), env_.num_envs(), agents_); }
 torch::Tensor EnvTensors::Done() const { return PerAgent(env_.episode_done(), env_.num_envs(), agents_); }
+torch::Tensor EnvTensors::Labels() const {
+  const int64_t L = static_cast<int64_t>(env_.info().label_names.size());
+  if (L == 0) return torch::zeros({rows_, 0}, torch::kInt64);
+  return torch::from_blob(const_cast<int32_t*>(env_.labels()), {rows_, L}, torch::kInt32).to(torch::kInt64);
+}
 
 void EnvTensors::WriteActions(const torch::Tensor& discrete, const torch::Tensor& continuous) {
   if (discrete.defined() && discrete.numel() > 0) {
@@ -119,7 +124,7 @@ void Trainer::FlattenParameters() {
   auto params = policy_->parameters();
   int64_t total = 0;
   for (const auto& p : params) total += p.numel();
-  if (!flat_params_.defined()) {
+  if (!flat_params_.defined() || (flat_params_.numel() != total && updates_ == 0)) {  // new, or a head added
     flat_params_ = torch::empty({total});
     flat_grads_ = torch::zeros({total});
   }
@@ -211,9 +216,7 @@ void Trainer::SetSignalling(double coef) {
   signal_coef_ = utterance_component_ >= 0 ? coef : 0.0;
 }
 
-void Trainer::SetDifferentiableMessages(bool on) {
-  differentiable_ = false;
-  if (!on) return;
+void Trainer::ResolveMessageBlocks(const std::string& option) {
   const auto& info = env_.info();
   const int A = info.num_agents();
   const auto& a0 = info.agents[0];
@@ -222,15 +225,72 @@ void Trainer::SetDifferentiableMessages(bool on) {
   bool ok = utterance_component_ >= 0 && a0.message_blocks == A - 1 && V > 0 && V * (A - 1) == a0.goal.size();
   for (const auto& a : info.agents) ok = ok && a.goal.size() == a0.goal.size() && a.message_blocks == a0.message_blocks;
   if (!ok)
-    throw ConfigError("/agent/comm/differentiable",
-                      info.name + "'s goal channel is not one message block per other agent with a shared utterance "
-                                  "head (messages on the goal channel, e.g. message_channel \"goal\")");
+    throw ConfigError(option, info.name + "'s goal channel is not one message block per other agent with a shared utterance "
+                                          "head (messages on the goal channel, e.g. message_channel \"goal\")");
   std::vector<int64_t> speakers;
   for (int i = 0; i < A; ++i)
     for (int k = 0; k < A; ++k)
       if (k != i) speakers.push_back(k);
   block_speaker_ = torch::tensor(speakers, torch::kInt64);
+}
+
+void Trainer::SetDifferentiableMessages(bool on) {
+  differentiable_ = false;
+  if (!on) return;
+  ResolveMessageBlocks("/agent/comm/differentiable");
   differentiable_ = true;
+}
+
+void Trainer::SetGoalPrediction(double coef) {
+  if (coef <= 0) return;
+  INFOBOT_CHECK(updates_ == 0 && predictor_.is_empty());
+  const auto& info = env_.info();
+  if (info.label_names.empty())
+    throw ConfigError("/agent/comm/predict_goal", info.name + " declares no labels (ScenarioInfo::label_names) to predict");
+  ResolveMessageBlocks("/agent/comm/predict_goal");
+  int64_t out = 0;
+  label_sizes_.clear();
+  for (const auto& values : info.label_values) {
+    label_sizes_.push_back(static_cast<int64_t>(values.size()));
+    out += label_sizes_.back();
+  }
+  const int64_t V = info.agents[0].goal.size() / (info.num_agents() - 1);
+  predictor_ = torch::nn::Linear(V, out);
+  policy_->register_module("goal_predictor", predictor_);
+  predict_coef_ = coef;
+  // The head's parameters join the flat buffer; no step has been taken, so the optimiser has no
+  // state yet and only needs to be pointed at the new buffer.
+  FlattenParameters();
+  for (auto& group : optimizer_->param_groups()) group.params() = OptimizerParams();
+}
+
+torch::Tensor Trainer::GoalPredictionLoss(const torch::Tensor& goal, const torch::Tensor& labels, double* accuracy) const {
+  INFOBOT_CHECK(!predictor_.is_empty());
+  const auto& info = env_.info();
+  const int64_t A = info.num_agents(), T = goal.size(0), N = goal.size(1), E = N / A;
+  const int64_t V = info.agents[0].goal.size() / (A - 1), L = static_cast<int64_t>(label_sizes_.size());
+  const auto blocks = goal.reshape({T, E, A * (A - 1), V});                // block (listener, speaker)
+  const auto present = (blocks.detach().sum(-1) > 0.5);                     // a symbol was delivered
+  const auto logits = torch::nn::functional::linear(blocks, predictor_->weight, predictor_->bias);  // [T, E, A, sizes]
+  const auto speaker_labels = labels.view({T, E, A, L}).index_select(2, block_speaker_);  // [T, E, A, L]
+  torch::Tensor total = torch::zeros({});
+  int64_t off = 0, right = 0, counted = 0;
+  for (int64_t l = 0; l < L; ++l) {
+    const auto target = speaker_labels.select(-1, l);
+    const auto mask = present & (target >= 0);
+    const auto lp = torch::log_softmax(logits.narrow(-1, off, label_sizes_[l]), -1);
+    const auto nll = -lp.gather(-1, target.clamp_min(0).unsqueeze(-1)).squeeze(-1);
+    const auto m = mask.to(torch::kFloat32);
+    const int64_t n = mask.sum().item<int64_t>();
+    if (n > 0) {
+      total = total + (nll * m).sum() / static_cast<double>(n);
+      right += (lp.argmax(-1).eq(target) & mask).sum().item<int64_t>();
+      counted += n;
+    }
+    off += label_sizes_[l];
+  }
+  if (accuracy) *accuracy = counted > 0 ? static_cast<double>(right) / static_cast<double>(counted) : 0.0;
+  return total;
 }
 
 torch::Tensor Trainer::StraightThrough(const torch::Tensor& goal, const torch::Tensor& utter_probs,
@@ -293,7 +353,8 @@ Json Trainer::Metadata() const {
               {"scenario", env_.info().name},
               {"num_envs", env_.num_envs()},
               {"network", policy_->options().ToJson()},
-              {"shape", policy_->shape().ToJson()}};
+              {"shape", policy_->shape().ToJson()},
+              {"goal_predictor", predicts_goal()}};
 }
 
 void Trainer::SaveCheckpoint(const std::string& path) const {
@@ -354,7 +415,9 @@ void Trainer::LoadCheckpoint(const std::string& path) {
     throw RuntimeError("checkpoint " + path + " has no infobot metadata (not an infobot checkpoint)");
   const Json meta = Json::parse(meta_value.toStringRef(), nullptr, false);
   const Json want = Metadata();
-  for (const char* key : {"format", "algorithm", "scenario", "num_envs", "network", "shape"}) {
+  for (const char* key : {"format", "algorithm", "scenario", "num_envs", "network", "shape", "goal_predictor"}) {
+    const bool optional = std::string(key) == "goal_predictor" && !meta.is_discarded() && !meta.contains(key);
+    if (optional && !want[key].get<bool>()) continue;  // written before the head existed: none
     if (meta.is_discarded() || !meta.contains(key) || meta[key] != want[key])
       throw RuntimeError("checkpoint " + path + " does not match this run: its " + key + " is " +
                          (meta.is_discarded() || !meta.contains(key) ? std::string("missing") : meta[key].dump()) +

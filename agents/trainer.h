@@ -39,7 +39,8 @@ struct UpdateStats {
   double mean_return = 0, mean_length = 0;  // over the last episode_window episodes
   std::vector<std::pair<std::string, double>> episode_metrics;  // window means, e.g. success
   // Named statistics of the goal filter (comm_rate, message_kl) and of the communication losses
-  // (utterance_info: the positive-signalling estimate of I(utterance; state), nats).
+  // (utterance_info: the positive-signalling estimate of I(utterance; state), nats; goal_prediction
+  // and goal_accuracy: the auxiliary head's cross-entropy and accuracy).
   std::vector<std::pair<std::string, double>> filter_stats;
   int64_t episodes = 0;                                          // finished so far
   double seconds_env = 0, seconds_forward = 0, seconds_backward = 0;  // this update's split
@@ -90,6 +91,7 @@ class EnvTensors {
   torch::Tensor Terminated() const; // [N] float 0/1 (instance flag repeated per agent)
   torch::Tensor Truncated() const;
   torch::Tensor Done() const;       // terminated or truncated
+  torch::Tensor Labels() const;     // [N, L] int64: the scenario's labels of each row's current state (-1: none)
   void WriteActions(const torch::Tensor& discrete, const torch::Tensor& continuous);
   // Appends the episodes that ended on the last step.
   void CollectEpisodes(std::deque<EpisodeRecord>* log, size_t window, int64_t* count) const;
@@ -126,6 +128,20 @@ class Trainer {
   // `said` [T, N]: the utterance each row chose. Rows are instance-major (instance * agents + agent).
   torch::Tensor StraightThrough(const torch::Tensor& goal, const torch::Tensor& utter_probs, const torch::Tensor& said) const;
   int utterance_component() const { return utterance_component_; }
+  // CommOptions::predict_goal (A2C): a linear head reads each received message block (V symbols)
+  // and predicts its speaker's labels (ScenarioInfo::label_names: the speaker's private goal, what
+  // its utterances should convey). The update adds `coef` times the head's cross-entropy, computed
+  // on straight-through messages (see StraightThrough), so the loss trains the head to read the
+  // symbols and, through the messages, the speakers to say symbols that name their goal: Mordatch &
+  // Abbeel's auxiliary goal prediction. The head is registered in the policy (saved with it; the
+  // acting network never reads it). Call before the first update. ConfigError when the scenario
+  // has no labels or its goal channel is not one message block per other agent.
+  void SetGoalPrediction(double coef);
+  bool predicts_goal() const { return !predictor_.is_empty(); }
+  // The head's mean cross-entropy (summed over labels) over the blocks of `goal` [T, N, G] that hold
+  // a symbol and whose speaker's label is defined; `labels` [T, N, L]: each row's labels at t.
+  // `accuracy` (optional): the fraction of those predictions that are right, over all labels.
+  torch::Tensor GoalPredictionLoss(const torch::Tensor& goal, const torch::Tensor& labels, double* accuracy) const;
   // H(mean over rows of the utterance distribution) - mean over rows of its entropy: [] (scalar).
   torch::Tensor UtteranceInformation(const ActionDistribution& dist) const;
   // Replaces the scenario's goal channel by the value-buffer goal, re-selected every
@@ -178,6 +194,12 @@ class Trainer {
   int utterance_component_ = -1;
   bool differentiable_ = false;
   torch::Tensor block_speaker_;  // [A * (A - 1)]: the speaker of each listener's message block
+  // Checks that the goal channel is one block of V symbols per other agent with a shared utterance
+  // head and fills block_speaker_ (ConfigError at `option` otherwise).
+  void ResolveMessageBlocks(const std::string& option);
+  double predict_coef_ = 0;
+  torch::nn::Linear predictor_{nullptr};  // SetGoalPrediction's head: V -> sum of the label sizes
+  std::vector<int64_t> label_sizes_;
   // The goal the policy acts on: the filter's output when there is one.
   torch::Tensor Filtered(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
                          bool count = true);

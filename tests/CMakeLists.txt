@@ -39,6 +39,7 @@ add_executable(infobot_agents_tests
   agents/goal_provider_test.cpp
   agents/evaluate_test.cpp
   agents/fast_mlp_test.cpp
+  agents/comm_learning_test.cpp
   comm/gate_test.cpp
 )
 target_link_libraries(infobot_agents_tests PRIVATE infobot_agents infobot_comm infobot_flags Catch2::Catch2)

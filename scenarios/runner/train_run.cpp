@@ -64,6 +64,8 @@ std::vector<std::string> Columns(const Experiment& e) {
   if (e.agent.comm.mode == "gate")
     for (const char* m : {"comm_rate", "message_kl"}) c.push_back(m);
   if (e.agent.comm.signal_coef > 0) c.push_back("utterance_info");
+  if (e.agent.comm.predict_goal > 0)
+    for (const char* m : {"goal_prediction", "goal_accuracy"}) c.push_back(m);
   for (const auto& es : e.eval_scenarios) {
     const std::string p = "eval/" + es.label + "/";
     c.push_back(p + "return");
@@ -105,6 +107,7 @@ std::unique_ptr<agents::Trainer> MakeTrainer(const Experiment& e, uint64_t seed,
     t->SetGoalFilter(std::make_shared<comm::MessageGate>(MessageBlocks(e.scenario), e.agent.comm.tau));
   if (e.agent.comm.signal_coef > 0) t->SetSignalling(e.agent.comm.signal_coef);
   if (e.agent.comm.differentiable) t->SetDifferentiableMessages(true);
+  if (e.agent.comm.predict_goal > 0) t->SetGoalPrediction(e.agent.comm.predict_goal);
   const auto& b = e.agent.bonus;
   if (b.type == "count") t->SetBonus(std::make_shared<agents::CountBonus>(b.beta));
   if (b.type == "infobot") t->SetBonus(agents::InfoBotBonus::FromCheckpoint(b.checkpoint, io.shape(), b.beta));

@@ -247,3 +247,69 @@ TEST_CASE("differentiable messages: straight-through values, gradients into the 
   A2C ta(tenv, tp, A2COptions{});
   CHECK_THROWS_WITH(ta.SetDifferentiableMessages(true), Catch::Contains("/agent/comm/differentiable"));
 }
+
+TEST_CASE("goal prediction: cross-entropy over delivered blocks, gradients into the speakers", "[trainer][comm]") {
+  auto s = scenarios::MakeScenario("particles/reference");  // labels: the target the other must reach (3 values)
+  scenarios::VectorEnv env(s, 1, 0);
+  torch::manual_seed(0);
+  Policy policy(testing::ShapeOf(env), NetworkOptions{});
+  A2C a2c(env, policy, A2COptions{});
+  const int64_t before = static_cast<int64_t>(policy->parameters().size());
+  a2c.SetGoalPrediction(1.0);
+  REQUIRE(a2c.predicts_goal());
+  CHECK(static_cast<int64_t>(policy->parameters().size()) == before + 2);  // the head's weight and bias
+  const int V = 10, T = 2, N = 2;
+  auto said = torch::tensor({{3, 7}, {1, 2}}, torch::kInt64);
+  auto goal = torch::zeros({T, N, V});
+  goal[1][1][3] = 1;  // listener 1 hears speaker 0's symbol 3; listener 0 hears nothing at t = 1
+  goal[0][0][5] = 1;  // at t = 0 listener 0 hears symbol 5 (spoken before this rollout: no gradient path)
+  // Labels per row at t: speaker 0's label is 2, speaker 1's is 0 (row 1's label at t = 0 is undefined).
+  auto labels = torch::tensor({{{2}, {-1}}, {{2}, {0}}}, torch::kInt64);
+  auto probs = torch::softmax(torch::randn({T, N, V}), -1).requires_grad_(true);
+  const auto st = a2c.StraightThrough(goal, probs, said);
+  double accuracy = -1;
+  const auto loss = a2c.GoalPredictionLoss(st, labels, &accuracy);
+  // Only one block counts: listener 1's at t = 1 (speaker 0, label 2). Listener 0's block at t = 0
+  // holds a symbol but its speaker's label is -1; the other blocks are empty.
+  auto head = policy->named_children();
+  torch::nn::Linear lin{nullptr};
+  for (const auto& c : head)
+    if (c.key() == "goal_predictor") lin = torch::nn::Linear(std::dynamic_pointer_cast<torch::nn::LinearImpl>(c.value()));
+  REQUIRE(!lin.is_empty());
+  const auto logits = lin->forward(goal[1][1]);
+  const double want = -torch::log_softmax(logits, -1)[2].item<double>();
+  CHECK(loss.item<double>() == Approx(want).epsilon(1e-5));
+  CHECK(accuracy == (logits.argmax().item<int64_t>() == 2 ? 1.0 : 0.0));
+  // The loss reaches speaker 0's utterance probabilities at t = 0 only.
+  loss.backward();
+  CHECK(probs.grad()[0][0].abs().sum().item<float>() > 0.f);
+  CHECK(probs.grad()[0][1].abs().sum().item<float>() == 0.f);
+  CHECK(probs.grad()[1].abs().sum().item<float>() == 0.f);
+  // An update reports the head's loss and accuracy.
+  const auto stats = a2c.Update();
+  int found = 0;
+  for (const auto& [name, v] : stats.filter_stats) found += (name == "goal_prediction" || name == "goal_accuracy") && std::isfinite(v);
+  CHECK(found == 2);
+  // The head is saved with the checkpoint; a run without it refuses that checkpoint, by name.
+  const std::string path = Tmp("predictor.pt");
+  a2c.SaveCheckpoint(path);
+  {
+    scenarios::VectorEnv env2(s, 1, 0);
+    Policy p2(testing::ShapeOf(env2), NetworkOptions{});
+    A2C b(env2, p2, A2COptions{});
+    CHECK_THROWS_WITH(b.LoadCheckpoint(path), Catch::Contains("goal_predictor"));
+    scenarios::VectorEnv env3(s, 1, 0);
+    Policy p3(testing::ShapeOf(env3), NetworkOptions{});
+    A2C c(env3, p3, A2COptions{});
+    c.SetGoalPrediction(1.0);
+    c.LoadCheckpoint(path);
+    CHECK(c.Update().policy_loss == a2c.Update().policy_loss);  // the same next update
+  }
+  std::remove(path.c_str());
+  // A scenario without labels is refused by name.
+  auto t = scenarios::MakeScenario("gridworld/tmaze");
+  scenarios::VectorEnv tenv(t, 1, 0);
+  Policy tp(testing::ShapeOf(tenv), NetworkOptions{});
+  A2C ta(tenv, tp, A2COptions{});
+  CHECK_THROWS_WITH(ta.SetGoalPrediction(1.0), Catch::Contains("/agent/comm/predict_goal"));
+}

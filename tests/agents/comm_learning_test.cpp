@@ -1,0 +1,45 @@
+// tests/agents/comm_learning_test.cpp — on particles/reference, where each agent's target is known
+// only to the other agent, a short seeded A2C run that may talk (with the auxiliary goal
+// prediction) ends much closer to its targets than the same run with every message withheld.
+#include <catch2/catch.hpp>
+
+#include "agents/a2c.h"
+#include "tests/agents/learning_util.h"
+
+using namespace infobot;
+using namespace infobot::agents;
+
+namespace {
+// Mean final distance to the target over the trainer's last episodes, after `updates` updates.
+double TrainReference(bool talk, int updates) {
+  auto s = scenarios::MakeScenario("particles/reference");
+  scenarios::VectorEnv env(s, 16, 3);
+  if (!talk) {  // the no-communication setting: the delivery mask withholds every message
+    const size_t a = static_cast<size_t>(env.info().num_agents());
+    std::fill(env.delivery(), env.delivery() + env.num_envs() * a * a, 0);
+  }
+  torch::manual_seed(3);
+  NetworkOptions net;
+  net.bottleneck = "none";
+  Policy policy(testing::ShapeOf(env), net);
+  A2COptions o;
+  o.common.seed = 3;
+  o.common.gamma = 0.9;
+  o.common.lr = 2e-3;
+  A2C a2c(env, policy, o);
+  if (talk) a2c.SetGoalPrediction(1.0);
+  for (int u = 0; u < updates; ++u) a2c.Update();
+  double sum = 0;
+  for (const auto& e : a2c.episodes()) sum += e.metrics[0];  // final_distance
+  return sum / static_cast<double>(a2c.episodes().size());
+}
+}  // namespace
+
+TEST_CASE("particles/reference: a2c that may talk beats the same run with messages withheld", "[a2c][comm][learning]") {
+  const int updates = 8000;  // 640,000 env steps
+  const double talk = TrainReference(true, updates), silent = TrainReference(false, updates);
+  INFO("final distance: talking " << talk << ", withheld " << silent << " (the landmarks' centroid gives 0.60)");
+  CHECK(silent > 0.45);       // without messages the best is the centroid
+  CHECK(talk < 0.3);          // with them, the listener goes to its target
+  CHECK(talk < silent - 0.2);
+}
