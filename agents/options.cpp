@@ -38,7 +38,7 @@ Json CommonJson(const CommonOptions& c) {
 Json NetworkOptions::ToJson() const {
   return Json{{"body", body},     {"feature_dim", feature_dim}, {"actor_hidden", actor_hidden},
               {"critic_hidden", critic_hidden}, {"bottleneck", bottleneck}, {"z_dim", z_dim}, {"encoder_hidden", encoder_hidden},
-              {"prior", prior},   {"init_log_std", init_log_std}};
+              {"prior", prior},   {"init_log_std", init_log_std}, {"critic", critic}};
 }
 
 NetworkOptions NetworkOptions::FromJson(const Json& j, const std::string& path) {
@@ -53,6 +53,7 @@ NetworkOptions NetworkOptions::FromJson(const Json& j, const std::string& path) 
   o.encoder_hidden = ReadSizes(r.Optional("encoder_hidden"), r.PathOf("encoder_hidden"), o.encoder_hidden, true);
   o.prior = r.Choice("prior", o.prior, {"normal", "learned"});
   o.init_log_std = r.Float("init_log_std", o.init_log_std, -5.0, 2.0);
+  o.critic = r.Choice("critic", o.critic, {"local", "central"});
   r.Finish();
   return o;
 }
@@ -164,6 +165,10 @@ AgentConfig AgentConfig::FromJson(const Json& j, const std::string& path) {
       throw ConfigError(q.PathOf("tau"), "tau is the gate's threshold; it needs \"mode\": \"gate\"");
     q.Finish();
   }
+  if (c.network.critic == "central" && c.algorithm == "ppo")
+    throw ConfigError(JoinPath(JoinPath(path, "network"), "critic"),
+                      "the central critic is implemented for a2c and reinforce (PPO's minibatches split the agents of an "
+                      "instance); use \"local\" or another algorithm");
   r.Finish();
   return c;
 }

@@ -28,6 +28,11 @@ struct NetworkOptions {
   std::vector<int> encoder_hidden{64};        // see BottleneckOptions::hidden
   std::string prior = "normal";               // "normal" | "learned"
   double init_log_std = 0.0;                  // Gaussian head
+  // "local": the critic reads the agent's own [h, g]. "central" (multi-agent, parameter sharing):
+  // it reads every agent's [h, g] of the same instance, its own first and then the others in index
+  // order — a centralised critic for the shared reward (the MADDPG / MAPPO habit; execution stays
+  // decentralised, the actor never sees the others). Same as "local" with one agent.
+  std::string critic = "local";
 
   Json ToJson() const;
   static NetworkOptions FromJson(const Json& j, const std::string& path);  // strict (ConfigError)

@@ -71,7 +71,9 @@ torch::Tensor CriticRows(const torch::nn::Sequential& critic, torch::nn::LinearI
 }  // namespace
 
 Json NetworkShape::ToJson() const {
-  return Json{{"obs_shape", obs_shape}, {"goal_dim", goal_dim}, {"nvec", nvec}, {"box_dim", box_dim}};
+  Json j{{"obs_shape", obs_shape}, {"goal_dim", goal_dim}, {"nvec", nvec}, {"box_dim", box_dim}};
+  if (agents > 1) j["agents"] = agents;
+  return j;
 }
 
 PolicyImpl::PolicyImpl(const NetworkShape& shape, const NetworkOptions& options) : shape_(shape), options_(options) {
@@ -110,7 +112,19 @@ PolicyImpl::PolicyImpl(const NetworkShape& shape, const NetworkOptions& options)
     actor_in = state_dim_ + options_.z_dim;
   }
   actor_ = register_module("actor", Mlp(actor_in, options_.actor_hidden));
-  critic_ = register_module("critic", Mlp(state_dim_ + shape_.goal_dim, options_.critic_hidden));
+  int critic_in = state_dim_ + shape_.goal_dim;
+  if (central()) {
+    const int A = shape_.agents;
+    std::vector<int64_t> order;
+    for (int i = 0; i < A; ++i) {
+      order.push_back(i);
+      for (int k = 0; k < A; ++k)
+        if (k != i) order.push_back(k);
+    }
+    critic_order_ = torch::tensor(order, torch::kInt64);
+    critic_in *= A;
+  }
+  critic_ = register_module("critic", Mlp(critic_in, options_.critic_hidden));
   int64_t n_logits = 0;
   for (int64_t n : shape_.nvec) n_logits += n;
   if (n_logits > 0) logits_ = register_module("logits", torch::nn::Linear(options_.actor_hidden.back(), n_logits));
@@ -123,6 +137,33 @@ PolicyImpl::PolicyImpl(const NetworkShape& shape, const NetworkOptions& options)
   torch::NoGradGuard no_grad;
   if (logits_) logits_->weight.mul_(0.01);
   if (mean_) mean_->weight.mul_(0.01);
+}
+
+torch::Tensor PolicyImpl::CriticInput(const torch::Tensor& hg) const {
+  if (!central()) return hg;
+  const int64_t A = shape_.agents, n = hg.size(0), w = hg.size(1);
+  INFOBOT_CHECK(n % A == 0);
+  return hg.view({n / A, A, w}).index_select(1, critic_order_).reshape({n, A * w});
+}
+
+const float* PolicyImpl::CriticRowsIn(const float* hg, int n, int width, int* critic_width) {
+  if (!central()) {
+    *critic_width = width;
+    return hg;
+  }
+  const int A = shape_.agents;
+  INFOBOT_CHECK(n % A == 0);
+  const int64_t* order = critic_order_.data_ptr<int64_t>();
+  central_.resize(static_cast<size_t>(n) * A * width);
+  for (int r = 0; r < n; ++r) {
+    const int base = r - r % A, i = r % A;
+    float* out = central_.data() + static_cast<size_t>(r) * A * width;
+    for (int k = 0; k < A; ++k)
+      std::copy(hg + static_cast<size_t>(base + order[i * A + k]) * width,
+                hg + static_cast<size_t>(base + order[i * A + k] + 1) * width, out + static_cast<size_t>(k) * width);
+  }
+  *critic_width = A * width;
+  return central_.data();
 }
 
 torch::Tensor PolicyImpl::Features(const torch::Tensor& obs) {
@@ -144,7 +185,8 @@ PolicyOutput PolicyImpl::Heads(const torch::Tensor& h, const torch::Tensor& goal
   }
   const auto a = actor_->forward(actor_in);
   torch::Tensor value;
-  if (with_value) value = value_->forward(critic_->forward(shape_.goal_dim > 0 ? torch::cat({h, goal}, -1) : h)).squeeze(-1);
+  if (with_value)
+    value = value_->forward(critic_->forward(CriticInput(shape_.goal_dim > 0 ? torch::cat({h, goal}, -1) : h))).squeeze(-1);
   torch::Tensor logits = logits_ ? logits_->forward(a) : torch::Tensor();
   torch::Tensor mean = mean_ ? mean_->forward(a) : torch::Tensor();
   torch::Tensor log_std = mean_ ? log_std_.expand_as(mean) : torch::Tensor();
@@ -192,7 +234,7 @@ PolicyOutput PolicyImpl::Sequence(const torch::Tensor& obs, const torch::Tensor&
 torch::Tensor PolicyImpl::Value(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden) {
   auto h = Features(obs);
   if (recurrent()) h = gru_->forward(h, hidden);
-  return value_->forward(critic_->forward(shape_.goal_dim > 0 ? torch::cat({h, goal}, -1) : h)).squeeze(-1);
+  return value_->forward(critic_->forward(CriticInput(shape_.goal_dim > 0 ? torch::cat({h, goal}, -1) : h))).squeeze(-1);
 }
 
 PolicyOutput PolicyImpl::Infer(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
@@ -264,7 +306,11 @@ PolicyOutput PolicyImpl::Infer(const torch::Tensor& obs, const torch::Tensor& go
                  mean.data_ptr<float>(), B);
     log_std = log_std_.detach().expand_as(mean);
   }
-  if (with_value) value = CriticRows(critic_, *value_, hg, n, D + G, c_, d_);  // the [h, g] rows built above
+  if (with_value) {  // the [h, g] rows built above
+    int cw = 0;
+    const float* cin = CriticRowsIn(hg, n, D + G, &cw);
+    value = CriticRows(critic_, *value_, cin, n, cw, c_, d_);
+  }
   return PolicyOutput{ActionDistribution(shape_.nvec, logits, mean, log_std), value, kl, torch::Tensor()};
 }
 
@@ -280,7 +326,9 @@ torch::Tensor PolicyImpl::InferValue(const torch::Tensor& obs, const torch::Tens
     gc = goal.to(torch::kFloat32).contiguous();
     ConcatRows(h, D, gc.data_ptr<float>(), G, n, hg);
   }
-  return CriticRows(critic_, *value_, G > 0 ? hg.data() : h, n, D + G, c_, d_);
+  int cw = 0;
+  const float* cin = CriticRowsIn(G > 0 ? hg.data() : h, n, D + G, &cw);
+  return CriticRows(critic_, *value_, cin, n, cw, c_, d_);
 }
 
 }  // namespace infobot::agents

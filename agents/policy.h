@@ -1,6 +1,7 @@
 // agents/policy.h — the actor-critic network every trainer uses, with the bottleneck inside.
 //
-//   obs ──body──> h(s) ─┬─────────────[h, g]──> critic (3 x 128) ──> V(s, g)
+//   obs ──body──> h(s) ─┬─────────────[h, g]──> critic (3 x 128) ──> V(s, g)   (critic "central":
+//                       │                        [h, g] of every agent of the instance, own first)
 //                       │   g ──┐
 //                       └─> bottleneck p(z|s,g) ──> z ──[h, z]──> actor (2 x 128) ──> heads
 //
@@ -28,6 +29,7 @@ struct NetworkShape {
   int goal_dim = 0;
   std::vector<int64_t> nvec;    // discrete action components
   int box_dim = 0;              // continuous action size
+  int agents = 1;               // agents per instance (rows are instance-major: instance * agents + agent)
   Json ToJson() const;
 };
 
@@ -74,6 +76,12 @@ class PolicyImpl : public torch::nn::Module {
 
  private:
   torch::Tensor Features(const torch::Tensor& obs);  // the non-recurrent part of the body
+  // The critic's input from the rows [h, g]: themselves ("local"), or, for the central critic, each
+  // row followed by the other agents' rows of its instance.
+  torch::Tensor CriticInput(const torch::Tensor& hg) const;
+  // The same on raw rows (Infer's fast path): returns the rows to feed the critic and their width.
+  const float* CriticRowsIn(const float* hg, int n, int width, int* critic_width);
+  bool central() const { return options_.critic == "central" && shape_.agents > 1; }
   PolicyOutput Heads(const torch::Tensor& h, const torch::Tensor& goal, const torch::Tensor& eps, bool with_value = true);
 
   NetworkShape shape_;
@@ -87,7 +95,8 @@ class PolicyImpl : public torch::nn::Module {
   torch::nn::Linear logits_{nullptr}, mean_{nullptr}, value_{nullptr};
   torch::Tensor log_std_;
   // Infer's scratch rows ([h, g], [h, z], and two ping-pong pairs for the layer stacks).
-  std::vector<float> hg_, hz_, a_, b_, c_, d_;
+  std::vector<float> hg_, hz_, a_, b_, c_, d_, central_;
+  torch::Tensor critic_order_;  // [A * A]: for each agent, itself then the others (central critic)
 };
 TORCH_MODULE(Policy);
 

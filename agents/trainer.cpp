@@ -31,6 +31,7 @@ EnvTensors::EnvTensors(scenarios::VectorEnv& env) : env_(env) {
   shape_.goal_dim = a0.goal.size();
   for (int32_t n : a0.discrete_actions.nvec()) shape_.nvec.push_back(n);
   shape_.box_dim = a0.continuous_actions.size();
+  shape_.agents = agents_;
 }
 
 torch::Tensor EnvTensors::Rows(const float* data, int per_agent_size) const {

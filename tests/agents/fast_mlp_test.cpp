@@ -44,23 +44,28 @@ TEST_CASE("Infer equals forward: bottleneck or not, both priors, discrete and Ga
     std::vector<int64_t> nvec;
     int box;
     int goal;
+    int agents = 1;
+    const char* critic = "local";
   };
   const std::vector<Config> configs = {
       {"kl", "normal", {4}, 0, 2},        {"kl", "learned", {4}, 0, 2}, {"none", "normal", {5, 3}, 0, 3},
       {"kl", "normal", {5, 21}, 2, 10},   {"kl", "learned", {}, 3, 4},  {"none", "normal", {7}, 0, 0},
+      {"kl", "learned", {5, 10}, 0, 10, 2, "central"}, {"none", "normal", {5}, 0, 6, 4, "central"},
   };
   int k = 0;
   for (const Config& c : configs) {
-    DYNAMIC_SECTION("config " << k++ << " " << c.bottleneck << " " << c.prior) {
+    DYNAMIC_SECTION("config " << k++ << " " << c.bottleneck << " " << c.prior << " " << c.critic) {
       torch::manual_seed(3);
       NetworkShape shape;
       shape.obs_shape = {2, 9};  // flattened by the mlp body
       shape.goal_dim = c.goal;
       shape.nvec = c.nvec;
       shape.box_dim = c.box;
+      shape.agents = c.agents;
       NetworkOptions o;
       o.bottleneck = c.bottleneck;
       o.prior = c.prior;
+      o.critic = c.critic;
       Policy p(shape, o);
       // Random weights of a realistic size (the initial logits layer is tiny) and random inputs.
       {
@@ -97,4 +102,35 @@ TEST_CASE("Infer falls back to forward for the gru body", "[fast]") {
   const auto b = p->Infer(obs, goal, h, torch::Tensor(), true);
   CHECK(torch::equal(a.dist.log_probs()[0], b.dist.log_probs()[0]));
   CHECK(torch::equal(a.hidden, b.hidden));
+}
+
+TEST_CASE("the central critic reads every agent of the instance, its own row first", "[fast]") {
+  torch::manual_seed(2);
+  NetworkShape shape;
+  shape.obs_shape = {5};
+  shape.goal_dim = 3;
+  shape.nvec = {4};
+  shape.agents = 2;
+  NetworkOptions local, central;
+  central.critic = "central";
+  Policy pl(shape, local), pc(shape, central);
+  const auto obs = torch::randn({4, 5}), goal = torch::randn({4, 3});  // two instances of two agents
+  auto other = obs.clone();
+  other[1] += 1.0;  // instance 0, agent 1 changes
+  torch::NoGradGuard no_grad;
+  const auto vl = pl->Value(obs, goal, torch::Tensor()), vl2 = pl->Value(other, goal, torch::Tensor());
+  const auto vc = pc->Value(obs, goal, torch::Tensor()), vc2 = pc->Value(other, goal, torch::Tensor());
+  CHECK(vl[0].item<float>() == vl2[0].item<float>());  // local: agent 0 does not see agent 1
+  CHECK(vc[0].item<float>() != vc2[0].item<float>());  // central: it does
+  CHECK(torch::equal(vc.narrow(0, 2, 2), vc2.narrow(0, 2, 2)));  // the other instance is untouched
+  // Own row first: swapping the two agents of an instance swaps their values.
+  const auto swapped = obs.index_select(0, torch::tensor({1, 0, 2, 3}, torch::kInt64));
+  const auto gswapped = goal.index_select(0, torch::tensor({1, 0, 2, 3}, torch::kInt64));
+  const auto vs = pc->Value(swapped, gswapped, torch::Tensor());
+  CHECK(vs[0].item<float>() == Approx(vc[1].item<float>()).epsilon(1e-6));
+  CHECK(vs[1].item<float>() == Approx(vc[0].item<float>()).epsilon(1e-6));
+  // The critic's input is A times as wide; the option is part of the network's JSON.
+  CHECK(central.ToJson()["critic"] == "central");
+  CHECK_THROWS_WITH(NetworkOptions::FromJson(infobot::Json{{"critic", "global"}}, "/agent/network"),
+                    Catch::Contains("/agent/network/critic"));
 }
