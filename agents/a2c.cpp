@@ -1,7 +1,12 @@
 // agents/a2c.cpp — see a2c.h. The whole algorithm is Update(): rollout, returns, one step.
 #include "agents/a2c.h"
 
+#include <ATen/CPUGeneratorImpl.h>
+
 #include <chrono>
+#include <cmath>
+
+#include "agents/fast_mlp.h"
 
 namespace infobot::agents {
 
@@ -18,8 +23,142 @@ A2C::A2C(scenarios::VectorEnv& env, Policy policy, const A2COptions& options)
       torch::optim::RMSpropOptions(options.common.lr).alpha(options.rms_alpha).eps(options.rms_eps));
 }
 
+bool A2C::Fusable() const {
+  return fast::Enabled() && policy_->options().body == "mlp" && !filter_ && !goal_provider_ && !differentiable_ &&
+         !predicts_goal() && signal_coef_ == 0;
+}
+
+void A2C::Uniforms(float* out, int n) {
+  auto* g = at::check_generator<at::CPUGeneratorImpl>(gen_);
+  std::lock_guard<std::mutex> lock(gen_.mutex());
+  for (int i = 0; i < n; ++i) out[i] = static_cast<float>(g->random() >> 8) * (1.f / 16777216.f);
+}
+
+void A2C::Normals(float* out, int n) {  // Box-Muller, two normals per pair of uniforms
+  auto* g = at::check_generator<at::CPUGeneratorImpl>(gen_);
+  std::lock_guard<std::mutex> lock(gen_.mutex());
+  for (int i = 0; i < n; i += 2) {
+    const double u1 = ((g->random() >> 8) + 0.5) * (1.0 / 16777216.0), u2 = (g->random() >> 8) * (1.0 / 16777216.0);
+    const double r = std::sqrt(-2.0 * std::log(u1)), a = 2.0 * M_PI * u2;
+    out[i] = static_cast<float>(r * std::cos(a));
+    if (i + 1 < n) out[i + 1] = static_cast<float>(r * std::sin(a));
+  }
+}
+
+UpdateStats A2C::FusedUpdate() {
+  using Clock = std::chrono::steady_clock;
+  UpdateStats stats;
+  const int T = options_.n_steps, N = io_.rows(), A = env_.info().num_agents();
+  const double gamma = common_.gamma, beta = common_.beta;
+  fused::Net net;
+  INFOBOT_CHECK(policy_->FusedLayout(&net));
+  const int D = net.D, G = net.G, Z = net.Z, K = static_cast<int>(net.nvec.size()), B = net.mean.out;
+  const auto& box = env_.info().agents[0].continuous_actions;
+  const bool clamp = B > 0 && std::isfinite(box.low()) && std::isfinite(box.high());
+  fused_.Begin(net, T, N);
+  eps_.resize(static_cast<size_t>(N) * Z);
+  uniforms_.resize(static_cast<size_t>(N) * K);
+  gauss_.resize(static_cast<size_t>(N) * B);
+  rewards_.assign(static_cast<size_t>(T) * N, 0.f);
+  dones_.assign(static_cast<size_t>(T) * N, 0.f);
+  kl_.resize(static_cast<size_t>(T) * N);
+  std::vector<std::pair<int, int>> truncated;  // (rollout row of the instance's first agent, first extra row)
+  const auto obs0 = obs_.reshape({N, -1}).to(torch::kFloat32).contiguous();
+  const auto goal0 = goal_.to(torch::kFloat32).contiguous();
+  const float* obs = obs0.data_ptr<float>();
+  const float* goal = G > 0 ? goal0.data_ptr<float>() : nullptr;
+
+  // 1. Rollout: T steps of N rows with the current policy; the workspace keeps the activations.
+  for (int t = 0; t < T; ++t) {
+    auto t0 = Clock::now();
+    Normals(eps_.data(), N * Z);
+    Uniforms(uniforms_.data(), N * K);
+    Normals(gauss_.data(), N * B);
+    float* cont = B > 0 ? env_.continuous_actions() : nullptr;
+    if (!fused_.Act(net, t, obs, goal, eps_.data(), uniforms_.data(), gauss_.data(), env_.discrete_actions(), cont,
+                    kl_.data() + static_cast<size_t>(t) * N))
+      CheckFinite(torch::tensor(NAN), "the policy's action probabilities");
+    if (clamp)
+      for (int i = 0; i < N * B; ++i) cont[i] = std::clamp(cont[i], box.low(), box.high());
+    torch::Tensor bonus_obs, bonus_goal;  // the observation the actions were taken from
+    if (bonus_) {
+      std::vector<int64_t> sizes{N};
+      for (int d : io_.shape().obs_shape) sizes.push_back(d);
+      bonus_obs = torch::from_blob(const_cast<float*>(obs), {N, D}).clone().view(sizes);
+      bonus_goal = G > 0 ? torch::from_blob(const_cast<float*>(goal), {N, G}).clone() : torch::zeros({N, 0});
+    }
+    stats.seconds_forward += Since(t0);
+
+    t0 = Clock::now();
+    env_.Step();
+    io_.CollectEpisodes(&episode_log_, common_.episode_window, &episodes_);
+    float* r = rewards_.data() + static_cast<size_t>(t) * N;
+    float* done = dones_.data() + static_cast<size_t>(t) * N;
+    std::copy(env_.reward(), env_.reward() + N, r);
+    for (int i = 0; i < N; ++i) done[i] = env_.episode_done()[i / A] ? 1.f : 0.f;
+    for (int e = 0; e < env_.num_envs(); ++e)  // bootstrapped in step 2 from the final observation
+      if (env_.truncated()[e])
+        truncated.emplace_back(t * N + e * A, fused_.AddExtra(net, env_.final_obs() + static_cast<size_t>(e) * A * D,
+                                                              G > 0 ? env_.final_goal() + static_cast<size_t>(e) * A * G
+                                                                    : nullptr,
+                                                              A));
+    stats.seconds_env += Since(t0);
+
+    t0 = Clock::now();
+    if (bonus_) {
+      const auto b = bonus_->Compute(bonus_obs, bonus_goal).contiguous();
+      stats.bonus += b.mean().item<double>() / T;
+      for (int i = 0; i < N; ++i) r[i] += b.data_ptr<float>()[i];
+    }
+    obs = env_.obs();
+    goal = G > 0 ? env_.goal() : nullptr;
+    env_steps_ += env_.num_envs();
+    stats.seconds_forward += Since(t0);
+  }
+
+  // 2. n-step returns, bootstrapped from the value of the next observation (and of the final
+  //    observation where a time limit ended an episode), with the modified reward r - beta * KL.
+  auto t0 = Clock::now();
+  const float* V = fused_.Values(net, obs, goal);
+  const size_t R = static_cast<size_t>(T) * N;
+  for (const auto& [row, extra] : truncated)
+    for (int k = 0; k < A; ++k) rewards_[row + k] += static_cast<float>(gamma) * V[R + N + extra + k];
+  returns_.resize(R);
+  for (int i = 0; i < N; ++i) {
+    float ret = V[R + i];
+    for (int t = T - 1; t >= 0; --t) {
+      const size_t j = static_cast<size_t>(t) * N + i;
+      ret = (rewards_[j] - static_cast<float>(beta) * kl_[j]) + static_cast<float>(gamma) * ret * (1.f - dones_[j]);
+      returns_[j] = ret;
+    }
+  }
+  stats.seconds_forward += Since(t0);
+
+  // 3. One gradient step: the loss's gradient by hand, then clipping and RMSProp as in Step().
+  t0 = Clock::now();
+  flat_grads_.zero_();
+  const auto losses = fused_.Backward(net, returns_.data(), {common_.value_coef, common_.entropy_coef, beta});
+  CheckFinite(torch::tensor(losses.policy), "the policy loss");
+  CheckFinite(torch::tensor(losses.value), "the value loss");
+  CheckFinite(torch::tensor(losses.kl), "the bottleneck KL");
+  CheckFinite(torch::tensor(losses.total), "the total loss");
+  const auto norm = torch::nn::utils::clip_grad_norm_(OptimizerParams(), common_.max_grad_norm);
+  if (!std::isfinite(norm)) CheckFinite(torch::tensor(norm), "the gradient norm");
+  optimizer_->step();
+  stats.seconds_backward += Since(t0);
+
+  obs_ = io_.Obs();
+  goal_ = io_.Goal();
+  stats.policy_loss = losses.policy;
+  stats.value_loss = losses.value;
+  stats.entropy = losses.entropy;
+  stats.kl = losses.kl;
+  return Finish(stats);
+}
+
 UpdateStats A2C::Update() {
   using Clock = std::chrono::steady_clock;
+  if (Fusable()) return FusedUpdate();
   UpdateStats stats;
   BeginUpdate();
   const int T = options_.n_steps;

@@ -68,6 +68,31 @@ torch::Tensor CriticRows(const torch::nn::Sequential& critic, torch::nn::LinearI
   return v;
 }
 
+fused::Layer FusedOf(torch::nn::LinearImpl& lin) {
+  INFOBOT_CHECK(lin.weight.grad().defined() && lin.bias.defined() && lin.bias.grad().defined());
+  fused::Layer l;
+  l.w = lin.weight.data_ptr<float>();
+  l.b = lin.bias.data_ptr<float>();
+  l.gw = lin.weight.grad().data_ptr<float>();
+  l.gb = lin.bias.grad().data_ptr<float>();
+  l.out = static_cast<int>(lin.weight.size(0));
+  l.in = static_cast<int>(lin.weight.size(1));
+  return l;
+}
+
+fused::Stack FusedStack(const torch::nn::Sequential& seq) {
+  fused::Stack s;
+  for (const auto& m : *seq) {
+    if (auto* lin = m.ptr()->as<torch::nn::LinearImpl>()) {
+      s.push_back(FusedOf(*lin));
+    } else {
+      INFOBOT_CHECK(m.ptr()->as<torch::nn::TanhImpl>() != nullptr && !s.empty() && !s.back().tanh);
+      s.back().tanh = true;
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
 Json NetworkShape::ToJson() const {
@@ -312,6 +337,36 @@ PolicyOutput PolicyImpl::Infer(const torch::Tensor& obs, const torch::Tensor& go
     value = CriticRows(critic_, *value_, cin, n, cw, c_, d_);
   }
   return PolicyOutput{ActionDistribution(shape_.nvec, logits, mean, log_std), value, kl, torch::Tensor()};
+}
+
+bool PolicyImpl::FusedLayout(fused::Net* net) {
+  if (options_.body != "mlp") return false;
+  fused::Net n;
+  n.D = state_dim_;
+  n.G = shape_.goal_dim;
+  if (has_bottleneck()) {
+    const BottleneckOptions& bo = bottleneck_->options();
+    n.Z = bo.z_dim;
+    n.min_logvar = static_cast<float>(bo.min_logvar);
+    n.max_logvar = static_cast<float>(bo.max_logvar);
+    n.encoder = FusedStack(bottleneck_->encoder());
+    if (bottleneck_->prior_net()) n.prior = FusedStack(bottleneck_->prior_net());
+  }
+  n.actor = FusedStack(actor_);
+  if (logits_) n.logits = FusedOf(*logits_);
+  if (mean_) {
+    n.mean = FusedOf(*mean_);
+    INFOBOT_CHECK(log_std_.grad().defined());
+    n.log_std = log_std_.data_ptr<float>();
+    n.g_log_std = log_std_.grad().data_ptr<float>();
+  }
+  for (int64_t k : shape_.nvec) n.nvec.push_back(static_cast<int>(k));
+  n.critic = FusedStack(critic_);
+  n.critic.push_back(FusedOf(*value_));
+  n.agents = shape_.agents;
+  n.central = central();
+  *net = std::move(n);
+  return true;
 }
 
 torch::Tensor PolicyImpl::InferValue(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden) {

@@ -17,6 +17,7 @@
 
 #include "agents/bottleneck.h"
 #include "agents/distributions.h"
+#include "agents/fused_a2c.h"
 #include "agents/options.h"
 #include "agents/pch.h"
 #include "scenarios/json_reader.h"
@@ -65,6 +66,11 @@ class PolicyImpl : public torch::nn::Module {
   PolicyOutput Infer(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
                      const torch::Tensor& eps, bool with_value = true);
   torch::Tensor InferValue(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden);
+
+  // The mlp network as raw layers for A2C's fused path (fused_a2c.h): pointers into the parameters
+  // and their gradients, which must be defined (the trainer's flat buffers). False, and *net
+  // untouched, for the cnn and gru bodies. Valid until the parameters' storage changes.
+  bool FusedLayout(fused::Net* net);
 
   bool recurrent() const { return options_.body == "gru"; }
   int hidden_size() const { return recurrent() ? options_.feature_dim : 0; }

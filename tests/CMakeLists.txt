@@ -39,6 +39,7 @@ add_executable(infobot_agents_tests
   agents/goal_provider_test.cpp
   agents/evaluate_test.cpp
   agents/fast_mlp_test.cpp
+  agents/fused_a2c_test.cpp
   agents/comm_learning_test.cpp
   comm/gate_test.cpp
 )
