@@ -34,14 +34,19 @@ void A2C::Uniforms(float* out, int n) {
   for (int i = 0; i < n; ++i) out[i] = static_cast<float>(g->random() >> 8) * (1.f / 16777216.f);
 }
 
-void A2C::Normals(float* out, int n) {  // Box-Muller, two normals per pair of uniforms
+void A2C::Normals(float* out, int n) {  // Marsaglia's polar method: two normals per accepted pair
   auto* g = at::check_generator<at::CPUGeneratorImpl>(gen_);
   std::lock_guard<std::mutex> lock(gen_.mutex());
   for (int i = 0; i < n; i += 2) {
-    const double u1 = ((g->random() >> 8) + 0.5) * (1.0 / 16777216.0), u2 = (g->random() >> 8) * (1.0 / 16777216.0);
-    const double r = std::sqrt(-2.0 * std::log(u1)), a = 2.0 * M_PI * u2;
-    out[i] = static_cast<float>(r * std::cos(a));
-    if (i + 1 < n) out[i + 1] = static_cast<float>(r * std::sin(a));
+    float u, v, s;
+    do {
+      u = static_cast<float>(g->random() >> 8) * (2.f / 16777216.f) - 1.f;
+      v = static_cast<float>(g->random() >> 8) * (2.f / 16777216.f) - 1.f;
+      s = u * u + v * v;
+    } while (s >= 1.f || s == 0.f);
+    const float f = std::sqrt(-2.f * std::log(s) / s);
+    out[i] = u * f;
+    if (i + 1 < n) out[i + 1] = v * f;
   }
 }
 
@@ -136,15 +141,36 @@ UpdateStats A2C::FusedUpdate() {
 
   // 3. One gradient step: the loss's gradient by hand, then clipping and RMSProp as in Step().
   t0 = Clock::now();
-  flat_grads_.zero_();
+  float* grads = flat_grads_.data_ptr<float>();
+  const size_t P = static_cast<size_t>(flat_grads_.numel());
+  std::fill(grads, grads + P, 0.f);
   const auto losses = fused_.Backward(net, returns_.data(), {common_.value_coef, common_.entropy_coef, beta});
-  CheckFinite(torch::tensor(losses.policy), "the policy loss");
-  CheckFinite(torch::tensor(losses.value), "the value loss");
-  CheckFinite(torch::tensor(losses.kl), "the bottleneck KL");
-  CheckFinite(torch::tensor(losses.total), "the total loss");
-  const auto norm = torch::nn::utils::clip_grad_norm_(OptimizerParams(), common_.max_grad_norm);
-  if (!std::isfinite(norm)) CheckFinite(torch::tensor(norm), "the gradient norm");
-  optimizer_->step();
+  auto check = [this](double x, const char* term) {
+    if (!std::isfinite(x)) CheckFinite(torch::tensor(x), term);
+  };
+  check(losses.policy, "the policy loss");
+  check(losses.value, "the value loss");
+  check(losses.kl, "the bottleneck KL");
+  check(losses.total, "the total loss");
+  const double norm = fused::GradNorm(grads, P);
+  check(norm, "the gradient norm");
+  // The optimiser's own state (created as LibTorch's RMSprop creates it), so checkpoints and the
+  // LibTorch path see the same optimiser.
+  auto& group = optimizer_->param_groups().at(0);
+  const auto& ro = static_cast<const torch::optim::RMSpropOptions&>(group.options());
+  INFOBOT_CHECK(ro.momentum() == 0 && !ro.centered() && ro.weight_decay() == 0);
+  auto& state = optimizer_->state();
+  const auto key = c10::guts::to_string(flat_params_.unsafeGetTensorImpl());
+  if (state.find(key) == state.end()) {
+    auto st = std::make_unique<torch::optim::RMSpropParamState>();
+    st->step(0);
+    st->square_avg(torch::zeros_like(flat_params_, torch::MemoryFormat::Preserve));
+    state[key] = std::move(st);
+  }
+  auto& st = static_cast<torch::optim::RMSpropParamState&>(*state[key]);
+  st.step(st.step() + 1);
+  fused::ClipAndRmsProp(flat_params_.data_ptr<float>(), grads, st.square_avg().data_ptr<float>(), P, norm,
+                        common_.max_grad_norm, ro.lr(), ro.alpha(), ro.eps());
   stats.seconds_backward += Since(t0);
 
   obs_ = io_.Obs();

@@ -10,6 +10,10 @@
 extern "C" void cblas_sgemm(int order, int trans_a, int trans_b, int m, int n, int k, float alpha, const float* a,
                             int lda, const float* b, int ldb, float beta, float* c, int ldc);
 
+// The element-wise loops below are written for the compiler to vectorise (this file is compiled
+// with -fno-trapping-math) and cloned for AVX-512, AVX2 and the baseline, picked at load time.
+#define INFOBOT_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+
 namespace infobot::agents::fused {
 
 namespace {
@@ -17,6 +21,18 @@ namespace {
 constexpr int kRowMajor = 101, kNoTrans = 111, kTrans = 112;
 
 size_t Sz(int rows, int cols) { return static_cast<size_t>(rows) * static_cast<size_t>(cols); }
+
+// dy *= 1 - y^2 (tanh's derivative from its output).
+INFOBOT_VECTOR_CLONES void TanhBackward(float* __restrict dy, const float* __restrict y, size_t n) {
+  for (size_t i = 0; i < n; ++i) dy[i] *= 1.f - y[i] * y[i];
+}
+
+// gb[j] = sum over rows of d[r, j] (d: n x m, row-major).
+INFOBOT_VECTOR_CLONES void ColumnSums(const float* __restrict d, int n, int m, float* __restrict gb) {
+  for (int j = 0; j < m; ++j) gb[j] = 0.f;
+  for (int r = 0; r < n; ++r)
+    for (int j = 0; j < m; ++j) gb[j] += d[static_cast<size_t>(r) * m + j];
+}
 
 // Forward through a stack on rows [row0, row0 + n) of x (row stride ldx), keeping each layer's
 // output in acts[l] (all rows of the rollout, so the update sees one matrix per layer).
@@ -41,20 +57,12 @@ void BackwardStack(const Stack& s, const float* x, int ldx, const std::vector<st
               std::vector<float>& dy, std::vector<float>& tmp, float* dx) {
   for (int l = static_cast<int>(s.size()) - 1; l >= 0; --l) {
     const Layer& L = s[l];
-    if (L.tanh) {
-      const float* y = acts[l].data();
-      const size_t m = Sz(n, L.out);
-      for (size_t i = 0; i < m; ++i) dy[i] *= 1.f - y[i] * y[i];
-    }
+    if (L.tanh) TanhBackward(dy.data(), acts[l].data(), Sz(n, L.out));
     const float* xin = l > 0 ? acts[l - 1].data() : x;
     const int ld = l > 0 ? s[l - 1].out : ldx;
     // gw [out, in] = dy^T [out, n] * xin [n, in]
     cblas_sgemm(kRowMajor, kTrans, kNoTrans, L.out, L.in, n, 1.f, dy.data(), L.out, xin, ld, 0.f, L.gw, L.in);
-    std::fill(L.gb, L.gb + L.out, 0.f);
-    for (int r = 0; r < n; ++r) {
-      const float* row = dy.data() + Sz(r, L.out);
-      for (int j = 0; j < L.out; ++j) L.gb[j] += row[j];
-    }
+    ColumnSums(dy.data(), n, L.out, L.gb);
     if (l == 0 && dx == nullptr) break;
     float* dst = l > 0 ? (tmp.resize(Sz(n, L.in)), tmp.data()) : dx;
     // dx [n, in] = dy [n, out] * W [out, in]
@@ -89,6 +97,32 @@ void CriticRows(const Net& net, const float* hg, int n, float* out) {
 
 }  // namespace
 
+INFOBOT_VECTOR_CLONES double GradNorm(const float* g, size_t n) {
+  double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  size_t i = 0;
+  for (; i + 8 <= n; i += 8)
+    for (int k = 0; k < 8; ++k) acc[k] += static_cast<double>(g[i + k]) * g[i + k];
+  double sum = 0;
+  for (; i < n; ++i) sum += static_cast<double>(g[i]) * g[i];
+  for (double a : acc) sum += a;
+  return std::sqrt(sum);
+}
+
+INFOBOT_VECTOR_CLONES void ClipAndRmsProp(float* __restrict params, float* __restrict grads,
+                                          float* __restrict square_avg, size_t n, double norm, double max_norm,
+                                          double lr, double alpha, double eps) {
+  const double coef = max_norm / (norm + 1e-6);
+  const float c = coef < 1.0 ? static_cast<float>(coef) : 1.f;
+  const float a = static_cast<float>(alpha), b = static_cast<float>(1.0 - alpha), e = static_cast<float>(eps),
+              l = static_cast<float>(lr);
+  for (size_t i = 0; i < n; ++i) {
+    const float g = grads[i] * c;
+    grads[i] = g;
+    const float s = a * square_avg[i] + b * g * g;
+    square_avg[i] = s;
+    params[i] -= l * g / (std::sqrt(s) + e);
+  }
+}
 void Workspace::Begin(const Net& net, int steps, int rows) {
   T_ = steps;
   N_ = rows;
@@ -281,9 +315,7 @@ Losses Workspace::Backward(const Net& net, const float* returns, const Coefficie
       }
     }
     cblas_sgemm(kRowMajor, kTrans, kNoTrans, L_, aw, R, 1.f, dhead_.data(), L_, a, aw, 0.f, net.logits.gw, aw);
-    std::fill(net.logits.gb, net.logits.gb + L_, 0.f);
-    for (int r = 0; r < R; ++r)
-      for (int j = 0; j < L_; ++j) net.logits.gb[j] += dhead_[Sz(r, L_) + j];
+    ColumnSums(dhead_.data(), R, L_, net.logits.gb);
     cblas_sgemm(kRowMajor, kNoTrans, kNoTrans, R, aw, L_, 1.f, dhead_.data(), L_, net.logits.w, aw, 0.f, dy_.data(), aw);
   }
   if (B_ > 0) {
@@ -303,9 +335,7 @@ Losses Workspace::Backward(const Net& net, const float* returns, const Coefficie
     }
     for (int k = 0; k < B_; ++k) net.g_log_std[k] = static_cast<float>(g_log_std[k] - ce);
     cblas_sgemm(kRowMajor, kTrans, kNoTrans, B_, aw, R, 1.f, dmean_.data(), B_, a, aw, 0.f, net.mean.gw, aw);
-    std::fill(net.mean.gb, net.mean.gb + B_, 0.f);
-    for (int r = 0; r < R; ++r)
-      for (int j = 0; j < B_; ++j) net.mean.gb[j] += dmean_[Sz(r, B_) + j];
+    ColumnSums(dmean_.data(), R, B_, net.mean.gb);
     cblas_sgemm(kRowMajor, kNoTrans, kNoTrans, R, aw, B_, 1.f, dmean_.data(), B_, net.mean.w, aw, 1.f, dy_.data(), aw);
   }
 

@@ -14,10 +14,19 @@
 // as in fast_mlp.h. No LibTorch header here.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace infobot::agents::fused {
+
+// The L2 norm of a gradient buffer (double accumulation), as clip_grad_norm_ computes it.
+double GradNorm(const float* g, size_t n);
+// Gradient clipping to max_norm (given the norm above: g *= max_norm / (norm + 1e-6) when that is
+// below 1), then one RMSProp step, LibTorch's (no momentum, not centred): s = alpha s + (1 - alpha)
+// g^2; p -= lr g / (sqrt(s) + eps). One pass over the flat buffers.
+void ClipAndRmsProp(float* params, float* grads, float* square_avg, size_t n, double norm, double max_norm, double lr,
+                    double alpha, double eps);
 
 // y = x W^T + b, then tanh when `tanh`. Pointers into the trainer's flat parameter and gradient
 // buffers; w is row-major [out, in] (LibTorch's layout).
