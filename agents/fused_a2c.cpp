@@ -141,6 +141,7 @@ void Workspace::Begin(const Net& net, int steps, int rows) {
   }
   Size(net.actor, R_, actor_);
   logp_.resize(Sz(R_, L_));
+  prob_.resize(Sz(R_, L_));
   disc_.resize(Sz(R_, K_));
   mean_.resize(Sz(R_, B_));
   cont_.resize(Sz(R_, B_));
@@ -204,19 +205,23 @@ bool Workspace::Act(const Net& net, int t, const float* obs, const float* goal, 
       int off = 0;
       for (int k = 0; k < K_; ++k) {
         const int n = net.nvec[k];
+        float* pr = prob_.data() + Sz(row0 + r, L_) + off;
         float mx = row[off];
         for (int j = 1; j < n; ++j) mx = std::max(mx, row[off + j]);
-        double total = 0;
-        for (int j = 0; j < n; ++j) total += std::exp(static_cast<double>(row[off + j] - mx));
-        const float lse = mx + static_cast<float>(std::log(total));
-        for (int j = 0; j < n; ++j) row[off + j] -= lse;
+        float total = 0.f;
+        for (int j = 0; j < n; ++j) total += (pr[j] = std::exp(row[off + j] - mx));
+        const float lse = mx + std::log(total);
         if (!std::isfinite(lse)) return false;
+        for (int j = 0; j < n; ++j) {
+          row[off + j] -= lse;
+          pr[j] /= total;
+        }
         // Inverse-CDF sample with one uniform draw.
-        const double u = uniforms[r * K_ + k];
-        double cum = 0;
+        const float u = uniforms[r * K_ + k];
+        float cum = 0.f;
         int pick = n - 1;
         for (int j = 0; j < n; ++j) {
-          cum += std::exp(static_cast<double>(row[off + j]));
+          cum += pr[j];
           if (u < cum) {
             pick = j;
             break;
@@ -298,17 +303,18 @@ Losses Workspace::Backward(const Net& net, const float* returns, const Coefficie
     dhead_.resize(Sz(R, L_));
     for (int r = 0; r < R; ++r) {
       const float* lp = logp_.data() + Sz(r, L_);
+      const float* pr = prob_.data() + Sz(r, L_);
       float* d = dhead_.data() + Sz(r, L_);
       const float w = adv[r] * inv;
       int off = 0;
       for (int k = 0; k < K_; ++k) {
         const int n = net.nvec[k], pick = disc_[Sz(r, K_) + k];
         float h = 0.f;
-        for (int j = 0; j < n; ++j) h -= std::exp(lp[off + j]) * lp[off + j];
+        for (int j = 0; j < n; ++j) h -= pr[off + j] * lp[off + j];
         entropy_sum += h;
         logp_sum += static_cast<double>(adv[r]) * lp[off + pick];
         for (int j = 0; j < n; ++j) {
-          const float p = std::exp(lp[off + j]);
+          const float p = pr[off + j];
           d[off + j] = -w * ((j == pick ? 1.f : 0.f) - p) + ce * inv * p * (lp[off + j] + h);
         }
         off += n;
@@ -345,12 +351,15 @@ Losses Workspace::Backward(const Net& net, const float* returns, const Coefficie
   if (Z == 0) {
     BackwardStack(net.actor, hg_.data(), W, actor_, R, dy_, dx_, nullptr);
   } else {
-    std::vector<float> dxin(Sz(R, D + Z));
+    std::vector<float>& dxin = dxin_;
+    dxin.resize(Sz(R, D + Z));
     BackwardStack(net.actor, hz_.data(), D + Z, actor_, R, dy_, dx_, dxin.data());
     const float lo = net.min_logvar, hi = net.max_logvar, b = beta * inv;
     const float* st = enc_.back().data();
     const float* qs = net.prior.empty() ? nullptr : prior_.back().data();
-    std::vector<float> dst(Sz(R, 2 * Z)), dq(qs ? Sz(R, 2 * Z) : 0);
+    std::vector<float>&dst = dst_, &dq = dq_;
+    dst.resize(Sz(R, 2 * Z));
+    dq.resize(qs ? Sz(R, 2 * Z) : 0);
     for (int r = 0; r < R; ++r) {
       for (int k = 0; k < Z; ++k) {
         const float mu = st[Sz(r, 2 * Z) + k], raw = st[Sz(r, 2 * Z) + Z + k], lv = std::clamp(raw, lo, hi);
