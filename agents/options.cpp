@@ -67,6 +67,7 @@ const CommonOptions& AgentConfig::common() const {
 Json AgentConfig::ToJson() const {
   Json j{{"algorithm", algorithm}};
   if (algorithm == "random") return j;
+  j["fast"] = fast;
   j["network"] = network.ToJson();
   Json o = CommonJson(common());
   if (algorithm == "a2c") {
@@ -103,6 +104,7 @@ AgentConfig AgentConfig::FromJson(const Json& j, const std::string& path) {
     r.Finish();  // a random agent takes no network or options: they would be silently unused
     return c;
   }
+  c.fast = r.Bool("fast", c.fast);
   if (const Json* n = r.Optional("network")) c.network = NetworkOptions::FromJson(*n, r.PathOf("network"));
   if (const Json* o = r.Optional("options")) {
     ObjectReader q(*o, r.PathOf("options"));

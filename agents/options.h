@@ -123,6 +123,12 @@ struct AgentConfig {
   ReinforceOptions reinforce;
   BonusOptions bonus;
   CommOptions comm;
+  // The raw-kernel paths for the mlp body (PolicyImpl::Infer, agents/fast_mlp.h; A2C's fused
+  // update, agents/fused_a2c.h): the same networks and losses without LibTorch's per-operator
+  // overhead, several times faster. false runs LibTorch throughout: for ruling these paths out when
+  // a result looks wrong. The two draw their random numbers differently, so a seed gives another
+  // trajectory on each.
+  bool fast = true;
 
   const CommonOptions& common() const;
   // The resolved block: every default filled in, only the chosen algorithm's options.

@@ -8,6 +8,7 @@
 
 #include "agents/a2c.h"
 #include "agents/evaluate.h"
+#include "agents/fast_mlp.h"
 #include "agents/ppo.h"
 #include "agents/reinforce.h"
 #include "agents/threads.h"
@@ -85,6 +86,7 @@ std::vector<std::string> Columns(const Experiment& e) {
 }
 
 std::unique_ptr<agents::Trainer> MakeTrainer(const Experiment& e, uint64_t seed, scenarios::VectorEnv& env) {
+  agents::fast::SetEnabled(e.agent.fast);  // one run per process: the setting is the run's
   if (e.agent.comm.mode == "off") WithholdAll(env);  // before the trainer's first Reset
   agents::EnvTensors io(env);
   torch::manual_seed(seed);
@@ -354,6 +356,7 @@ LoadedCheckpoint LoadForEvaluation(const std::string& checkpoint, const std::str
   if (!fs::exists(config))
     throw RuntimeError("no " + config + " next to the checkpoint (expected <run>/checkpoints/<file>.pt)");
   LoadedCheckpoint l;
+  agents::fast::SetEnabled(LoadExperimentFile(config).agent.fast);
   l.e = LoadExperimentFile(config);
   const Experiment& e = l.e;
   if (e.agent.algorithm == "random") throw RuntimeError(config + ": a random run has no checkpoint to evaluate");

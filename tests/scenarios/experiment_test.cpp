@@ -34,6 +34,12 @@ TEST_CASE("a valid experiment resolves every default, and the resolved config is
   CHECK(e.seeds == std::vector<uint64_t>{0, 4});
   CHECK(e.resolved["scenario"]["params"]["corridor_length"] == 5);
   CHECK(e.resolved["scenario"]["params"]["arm_length"] == 2);  // a default, filled in
+  // agent.fast: on by default and recorded (the two paths give different trajectories).
+  const Experiment a2c = LoadExperimentText(R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}})", "e");
+  CHECK(a2c.agent.fast);
+  CHECK(a2c.resolved["agent"]["fast"] == true);
+  CHECK_FALSE(LoadExperimentText(R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"fast": false}})", "e")
+                  .agent.fast);
   const Experiment again = LoadExperiment(e.resolved);
   CHECK(again.resolved == e.resolved);
   CHECK(LoadExperimentText(R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "seeds": 3})", "e").seeds ==
@@ -137,6 +143,8 @@ TEST_CASE("bad experiment files: one clear message each", "[experiment]") {
       // 31. a gate threshold without the gate
       {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"comm": {"tau": 0.1}}})",
        "/agent/comm/tau: tau is the gate's threshold; it needs \"mode\": \"gate\""},
+      // 31c. the raw-kernel switch is a boolean
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"fast": "yes"}})", "/agent/fast: "},
       // 32. the gate with another trainer
       {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"algorithm": "ppo", "comm": {"mode": "gate"}}})",
        "/agent/comm/mode: the listener gate is implemented for \"a2c\" only"},
