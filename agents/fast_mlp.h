@@ -6,7 +6,17 @@
 // checks it against PolicyImpl::forward. No LibTorch header here.
 #pragma once
 
+#include <cmath>
+
 namespace infobot::agents::fast {
+
+// One latent dimension's KL(N(mu, e^lv) || N(mq, e^lq)) (the log-variances already clamped), and
+// the same against N(0, I): the bottleneck's KL (agents/bottleneck.h) on raw floats.
+inline float GaussianKlTerm(float mu, float lv, float mq, float lq) {
+  const float diff = mu - mq;
+  return 0.5f * (std::exp(lv - lq) + diff * diff * std::exp(-lq) - 1.f - (lv - lq));
+}
+inline float StandardKlTerm(float mu, float lv) { return 0.5f * (std::exp(lv) + mu * mu - 1.f - lv); }
 
 // y[n, out] = x[n, in] * w[out, in]^T + b[out] (a torch::nn::Linear; w row-major as LibTorch's).
 // ldx / ldy: the row strides of x and y (>= in, >= out), so that x and y can be column blocks of

@@ -178,13 +178,8 @@ bool Workspace::Act(const Net& net, int t, const float* obs, const float* goal, 
       for (int k = 0; k < Z; ++k) {
         const float mu = s[k], lv = std::clamp(s[Z + k], lo, hi);
         row[D + k] = mu + std::exp(0.5f * lv) * eps[r * Z + k];
-        if (qs) {
-          const float* q = qs + Sz(r, 2 * Z);
-          const float mq = q[k], lq = std::clamp(q[Z + k], lo, hi), diff = mu - mq;
-          sum += 0.5f * (std::exp(lv - lq) + diff * diff * std::exp(-lq) - 1.f - (lv - lq));
-        } else {
-          sum += 0.5f * (std::exp(lv) + mu * mu - 1.f - lv);
-        }
+        const float* q = qs ? qs + Sz(r, 2 * Z) : nullptr;
+        sum += q ? fast::GaussianKlTerm(mu, lv, q[k], std::clamp(q[Z + k], lo, hi)) : fast::StandardKlTerm(mu, lv);
       }
       klp[r] = sum;
     }

@@ -302,13 +302,8 @@ PolicyOutput PolicyImpl::Infer(const torch::Tensor& obs, const torch::Tensor& go
       for (int k = 0; k < Z; ++k) {
         const float mu = st[r * sw + k], lv = std::clamp(st[r * sw + Z + k], lo, hi);
         row[D + k] = e ? mu + std::exp(0.5f * lv) * e[r * Z + k] : mu;
-        if (qs) {
-          const float mq = qs[r * sw + k], lq = std::clamp(qs[r * sw + Z + k], lo, hi);
-          const float diff = mu - mq;
-          sum += 0.5f * (std::exp(lv - lq) + diff * diff * std::exp(-lq) - 1.f - (lv - lq));
-        } else {
-          sum += 0.5f * (std::exp(lv) + mu * mu - 1.f - lv);
-        }
+        sum += qs ? fast::GaussianKlTerm(mu, lv, qs[r * sw + k], std::clamp(qs[r * sw + Z + k], lo, hi))
+                  : fast::StandardKlTerm(mu, lv);
       }
       klp[r] = sum;
     }

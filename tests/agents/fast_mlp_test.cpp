@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "agents/policy.h"
+#include "tests/agents/network_configs.h"
 
 using namespace infobot::agents;
 
@@ -38,34 +39,12 @@ void Compare(Policy p, const torch::Tensor& obs, const torch::Tensor& goal, cons
 }  // namespace
 
 TEST_CASE("Infer equals forward: bottleneck or not, both priors, discrete and Gaussian heads", "[fast]") {
-  struct Config {
-    const char* bottleneck;
-    const char* prior;
-    std::vector<int64_t> nvec;
-    int box;
-    int goal;
-    int agents = 1;
-    const char* critic = "local";
-  };
-  const std::vector<Config> configs = {
-      {"kl", "normal", {4}, 0, 2},        {"kl", "learned", {4}, 0, 2}, {"none", "normal", {5, 3}, 0, 3},
-      {"kl", "normal", {5, 21}, 2, 10},   {"kl", "learned", {}, 3, 4},  {"none", "normal", {7}, 0, 0},
-      {"kl", "learned", {5, 10}, 0, 10, 2, "central"}, {"none", "normal", {5}, 0, 6, 4, "central"},
-  };
   int k = 0;
-  for (const Config& c : configs) {
+  for (const auto& c : infobot::testing::NetConfigs()) {
     DYNAMIC_SECTION("config " << k++ << " " << c.bottleneck << " " << c.prior << " " << c.critic) {
       torch::manual_seed(3);
-      NetworkShape shape;
-      shape.obs_shape = {2, 9};  // flattened by the mlp body
-      shape.goal_dim = c.goal;
-      shape.nvec = c.nvec;
-      shape.box_dim = c.box;
-      shape.agents = c.agents;
-      NetworkOptions o;
-      o.bottleneck = c.bottleneck;
-      o.prior = c.prior;
-      o.critic = c.critic;
+      const NetworkShape shape = c.Shape();
+      const NetworkOptions o = c.Options();
       Policy p(shape, o);
       // Random weights of a realistic size (the initial logits layer is tiny) and random inputs.
       {

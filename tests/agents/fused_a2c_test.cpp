@@ -9,6 +9,7 @@
 #include "agents/fast_mlp.h"
 #include "agents/policy.h"
 #include "tests/agents/learning_util.h"
+#include "tests/agents/network_configs.h"
 
 using namespace infobot;
 using namespace infobot::agents;
@@ -33,34 +34,12 @@ void PushPastClamp(const torch::nn::Sequential& seq, int z) {
 }  // namespace
 
 TEST_CASE("fused A2C: the hand-written gradient equals autograd's on the A2C loss", "[fused]") {
-  struct Config {
-    const char* bottleneck;
-    const char* prior;
-    std::vector<int64_t> nvec;
-    int box;
-    int goal;
-    int agents = 1;
-    const char* critic = "local";
-  };
-  const std::vector<Config> configs = {
-      {"kl", "normal", {4}, 0, 2},      {"kl", "learned", {4}, 0, 2}, {"none", "normal", {5, 3}, 0, 3},
-      {"kl", "normal", {5, 21}, 2, 10}, {"kl", "learned", {}, 3, 4},  {"none", "normal", {7}, 0, 0},
-      {"kl", "learned", {5, 10}, 0, 10, 2, "central"}, {"none", "normal", {5}, 2, 6, 4, "central"},
-  };
   int k = 0;
-  for (const Config& c : configs) {
+  for (const auto& c : testing::NetConfigs()) {
     DYNAMIC_SECTION("config " << k++ << " " << c.bottleneck << " " << c.prior << " " << c.critic) {
       torch::manual_seed(5);
-      NetworkShape shape;
-      shape.obs_shape = {2, 9};
-      shape.goal_dim = c.goal;
-      shape.nvec = c.nvec;
-      shape.box_dim = c.box;
-      shape.agents = c.agents;
-      NetworkOptions o;
-      o.bottleneck = c.bottleneck;
-      o.prior = c.prior;
-      o.critic = c.critic;
+      const NetworkShape shape = c.Shape();
+      NetworkOptions o = c.Options();
       o.init_log_std = -0.3;
       Policy p(shape, o);
       {
