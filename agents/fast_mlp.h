@@ -1,8 +1,8 @@
 // agents/fast_mlp.h — the few dense kernels of a rollout's forward pass, on raw float buffers,
 // without LibTorch's per-operator dispatch, autograd bookkeeping and allocations (which were most
 // of the time of a 16-row forward pass: see the README's training benchmark). Matrix products go to
-// the same BLAS as LibTorch's (OpenBLAS through libblas.so.3, one thread); tanh is our own
-// vectorised kernel (absolute error < 2e-7). PolicyImpl::Infer (policy.h) composes them; tests/agents/fast_mlp_test.cpp
+// the same BLAS as LibTorch's (OpenBLAS through libblas.so.3, one thread), tanh to Eigen's
+// vectorised kernel (SSE in this portable build; A2C's fused path has its own, fused_a2c.cpp). PolicyImpl::Infer (policy.h) composes them; tests/agents/fast_mlp_test.cpp
 // checks it against PolicyImpl::forward. No LibTorch header here.
 #pragma once
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "agents/fast_mlp.h"
@@ -21,6 +22,29 @@ namespace {
 constexpr int kRowMajor = 101, kNoTrans = 111, kTrans = 112;
 
 size_t Sz(int rows, int cols) { return static_cast<size_t>(rows) * static_cast<size_t>(cols); }
+
+// tanh(x) = 1 - 2 / (exp(2x) + 1) on x clamped to [-9, 9] (tanh(9) is 1 in float), exp by range
+// reduction: 2x / ln 2 = k + f with k an integer and |f| <= 1/2, e^(f ln 2) by its Taylor series
+// to degree 6, 2^k by building the float's exponent. Absolute error below 2e-7 (the tests compare
+// with LibTorch's tanh). Faster than Eigen's tanh, which the build can only vectorise for SSE
+// (fast::Tanh, kept for PolicyImpl::Infer so that the LibTorch path's runs keep their figures).
+INFOBOT_VECTOR_CLONES void TanhInPlace(float* x, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    const float xc = std::min(std::max(x[i], -9.f), 9.f);
+    const float t = xc * 2.8853900817779268f;                       // 2x / ln 2
+    const int32_t k = static_cast<int32_t>(t + 64.5f) - 64;          // nearest integer (t > -64)
+    const float f = (t - static_cast<float>(k)) * 0.6931471805599453f;  // |f| <= ln(2) / 2
+    float p = 1.f / 720.f;
+    p = p * f + 1.f / 120.f;
+    p = p * f + 1.f / 24.f;
+    p = p * f + 1.f / 6.f;
+    p = p * f + 0.5f;
+    p = p * f + 1.f;
+    p = p * f + 1.f;
+    const float two_k = __builtin_bit_cast(float, (k + 127) << 23);
+    x[i] = 1.f - 2.f / (p * two_k + 1.f);
+  }
+}
 
 // dy *= 1 - y^2 (tanh's derivative from its output).
 INFOBOT_VECTOR_CLONES void TanhBackward(float* __restrict dy, const float* __restrict y, size_t n) {
@@ -43,7 +67,7 @@ void ForwardStack(const Stack& s, const float* x, int ldx, int row0, int n, std:
     const Layer& L = s[l];
     float* y = acts[l].data() + Sz(row0, L.out);
     fast::Linear(cur, n, L.in, ld, L.w, L.b, L.out, y, L.out);
-    if (L.tanh) fast::Tanh(y, n, L.out, L.out);
+    if (L.tanh) TanhInPlace(y, Sz(n, L.out));
     cur = y;
     ld = L.out;
   }
