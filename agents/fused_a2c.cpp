@@ -28,9 +28,12 @@ size_t Sz(int rows, int cols) { return static_cast<size_t>(rows) * static_cast<s
 // to degree 6, 2^k by building the float's exponent. Absolute error below 2e-7 (the tests compare
 // with LibTorch's tanh). Faster than Eigen's tanh, which the build can only vectorise for SSE
 // (fast::Tanh, kept for PolicyImpl::Infer so that the LibTorch path's runs keep their figures).
+// NaN stays NaN (so that the NaN guard sees it), computed on 0 to keep the integer part defined.
 INFOBOT_VECTOR_CLONES void TanhInPlace(float* x, size_t n) {
   for (size_t i = 0; i < n; ++i) {
-    const float xc = std::min(std::max(x[i], -9.f), 9.f);
+    const float xi = x[i];
+    const bool nan = !(xi == xi);
+    const float xc = std::min(std::max(nan ? 0.f : xi, -9.f), 9.f);
     const float t = xc * 2.8853900817779268f;                       // 2x / ln 2
     const int32_t k = static_cast<int32_t>(t + 64.5f) - 64;          // nearest integer (t > -64)
     const float f = (t - static_cast<float>(k)) * 0.6931471805599453f;  // |f| <= ln(2) / 2
@@ -42,7 +45,8 @@ INFOBOT_VECTOR_CLONES void TanhInPlace(float* x, size_t n) {
     p = p * f + 1.f;
     p = p * f + 1.f;
     const float two_k = __builtin_bit_cast(float, (k + 127) << 23);
-    x[i] = 1.f - 2.f / (p * two_k + 1.f);
+    const float y = 1.f - 2.f / (p * two_k + 1.f);
+    x[i] = nan ? xi : y;
   }
 }
 

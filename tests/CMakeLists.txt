@@ -45,6 +45,8 @@ add_executable(infobot_agents_tests
 )
 target_link_libraries(infobot_agents_tests PRIVATE infobot_agents infobot_comm infobot_flags Catch2::Catch2)
 target_precompile_headers(infobot_agents_tests REUSE_FROM infobot_agents)
+# The LibTorch tests' own main includes Catch2's runner too: the same GCC 12 false positive.
+set_source_files_properties(agents/main.cpp PROPERTIES COMPILE_OPTIONS -Wno-error=maybe-uninitialized)
 infobot_link_scenarios(infobot_agents_tests)
 catch_discover_tests(infobot_agents_tests TEST_PREFIX "agents:" PROPERTIES LABELS "agents")
 

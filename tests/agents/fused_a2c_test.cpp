@@ -161,6 +161,14 @@ TEST_CASE("fused A2C: the sampler draws from the policy's distribution", "[fused
   CHECK(mean == Approx(1.5).margin(0.01));
   CHECK(std::sqrt(sq) == Approx(0.5).margin(0.01));
   CHECK(kl[0] == 0.f);
+  // A NaN anywhere upstream reaches the log-probabilities (tanh keeps it), and Act refuses to sample.
+  {
+    torch::NoGradGuard no_grad;
+    p->named_modules()["actor.0"]->as<torch::nn::LinearImpl>()->weight.fill_(std::numeric_limits<float>::quiet_NaN());
+    p->named_modules()["logits"]->as<torch::nn::LinearImpl>()->weight.fill_(0.5);
+  }
+  CHECK_FALSE(ws.Act(net, 0, obs.data_ptr<float>(), nullptr, nullptr, uni.data_ptr<float>(), gauss.data_ptr<float>(),
+                     disc.data(), cont.data(), kl.data()));
 }
 
 namespace {
