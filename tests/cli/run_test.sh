@@ -88,7 +88,14 @@ ck=$($py -c "import json; print(json.load(open('stopped/cli_run/baseline/seed-0/
 [ "$steps" = "$ck" ] && ok sigint-checkpoint || bad "sigint-checkpoint: summary at $steps, checkpoint at $ck"
 "$bin" run exp.json "${long[@]}" --set budget.env_steps=2000000 --resume --jobs 1 >s2.out 2>s2.err &
 pid=$!
-sleep 3
+# Interrupt once the resumed job has logged a metrics row past the checkpoint (not after a fixed
+# sleep: a sanitizer build can take longer than that to start), or after 120 s.
+metrics=stopped/cli_run/baseline/seed-0/metrics.csv
+for _ in $(seq 1 1200); do
+  last=$(tail -n 1 $metrics 2>/dev/null | cut -d, -f1)
+  [ -n "$last" ] && [ "$last" != step ] && [ "$last" -gt "$steps" ] 2>/dev/null && break
+  sleep 0.1
+done
 kill -INT $pid
 wait $pid
 now=$($py -c "import json; print(json.load(open('$sum'))['env_steps'])")
