@@ -304,7 +304,7 @@ Losses Workspace::Backward(const Net& net, const float* returns, const Coefficie
   const float cv = static_cast<float>(c.value), ce = static_cast<float>(c.entropy), beta = static_cast<float>(c.beta);
   const float* V = critic_.back().data();
   Losses out;
-  std::vector<float>& adv = dz_;  // the advantages; dz_ is reused for the latent gradient below
+  std::vector<float>& adv = adv_;  // R - V
   adv.resize(R);
 
   // Critic: d/dV of value_coef * mean((R - V)^2).

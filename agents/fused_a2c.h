@@ -97,10 +97,10 @@ class Workspace {
 
  private:
   int T_ = 0, N_ = 0, R_ = 0, extra_ = 0, K_ = 0, L_ = 0, B_ = 0;
-  std::vector<float> hg_, hz_, eps_, logp_, prob_, mean_, cont_, kl_, extra_hg_, critic_x_, values_;
+  std::vector<float> hg_, hz_, eps_, logp_, prob_, mean_, cont_, kl_, extra_hg_, critic_x_;
   std::vector<int32_t> disc_;
   std::vector<std::vector<float>> enc_, prior_, actor_, critic_;  // per layer outputs, all rows
-  std::vector<float> dy_, dx_, dhead_, dmean_, dz_, dxin_, dst_, dq_;  // scratch of Values and Backward
+  std::vector<float> adv_, dy_, dx_, dhead_, dmean_, dxin_, dst_, dq_;  // scratch of Values and Backward
 };
 
 }  // namespace infobot::agents::fused
