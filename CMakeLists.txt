@@ -49,24 +49,18 @@ if(INFOBOT_TESTS)
   infobot_need_package(Catch2 catch2)
 endif()
 
-# Project-wide warning and sanitizer flags, applied to our targets only (dependencies' headers are
-# SYSTEM includes, so -Werror never fires on them).
-add_library(infobot_flags INTERFACE)
-target_compile_options(infobot_flags INTERFACE -Wall -Wextra -Werror)
-target_include_directories(infobot_flags INTERFACE ${PROJECT_SOURCE_DIR})
-if(INFOBOT_SANITIZE)
-  target_compile_options(infobot_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                                 -fno-sanitize-recover=undefined)
-  target_link_options(infobot_flags INTERFACE -fsanitize=address,undefined)
-endif()
+# Warnings, sanitizers, scenario-library linking: cmake/InfobotTargets.cmake.
+include(cmake/InfobotTargets.cmake)
 
+# Lowest layer first (DESIGN.md); a folder never includes one listed after it (test `layering`).
+add_subdirectory(core)        # errors, JSON reader, random generator (no dependency of ours)
 add_subdirectory(scenarios)   # the scenario API (no LibTorch)
 add_subdirectory(render)      # Cairo canvas, PNG and GIF output (no LibTorch)
 add_subdirectory(particles)   # Box2D particle world and its scenarios (no LibTorch)
 add_subdirectory(gridworld)   # grid scenarios (no LibTorch)
 add_subdirectory(agents)      # LibTorch: bottleneck, policies, trainers
 add_subdirectory(comm)        # LibTorch: the listener gate
-add_subdirectory(scenarios/runner)  # experiment loader, runner, `infobot` CLI
+add_subdirectory(runner)      # experiment loader, launcher, run loop, report, the `infobot` CLI
 add_subdirectory(bench)       # benchmark executables
 
 if(INFOBOT_TESTS)

@@ -1,7 +1,7 @@
 // agents/bottleneck.cpp — see bottleneck.h.
 #include "agents/bottleneck.h"
 
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::agents {
 

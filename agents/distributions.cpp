@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::agents {
 

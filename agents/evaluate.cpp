@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "agents/trainer.h"
-#include "scenarios/error.h"
+#include "core/error.h"
 #include "scenarios/vector_env.h"
 
 namespace infobot::agents {

@@ -1,7 +1,7 @@
 // agents/goal_provider.cpp — see goal_provider.h.
 #include "agents/goal_provider.h"
 
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::agents {
 

@@ -1,7 +1,7 @@
 // agents/options.cpp — see options.h.
 #include "agents/options.h"
 
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::agents {
 

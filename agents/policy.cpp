@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "agents/fast_mlp.h"
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::agents {
 

@@ -20,7 +20,7 @@
 #include "agents/fused_a2c.h"
 #include "agents/options.h"
 #include "agents/pch.h"
-#include "scenarios/json_reader.h"
+#include "core/json_reader.h"
 
 namespace infobot::agents {
 

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::agents {
 

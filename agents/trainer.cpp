@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::agents {
 

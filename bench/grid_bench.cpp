@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "scenarios/rng.h"
+#include "core/rng.h"
 #include "scenarios/vector_env.h"
 #include "tests/alloc_counter.h"
 

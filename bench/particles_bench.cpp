@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "particles/world.h"
-#include "scenarios/rng.h"
+#include "core/rng.h"
 #include "scenarios/vector_env.h"
 #include "tests/alloc_counter.h"
 

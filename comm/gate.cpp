@@ -1,7 +1,7 @@
 // comm/gate.cpp — see gate.h.
 #include "comm/gate.h"
 
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::comm {
 

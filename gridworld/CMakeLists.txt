@@ -1,7 +1,7 @@
 # Grid scenarios: the MiniGrid core and its levels, the MiniPacMan maze, the tmaze. No LibTorch.
-# Scenarios register themselves statically, so consumers link this library whole (see
-# infobot_link_scenarios in scenarios/runner/CMakeLists.txt).
-add_library(infobot_gridworld STATIC
+# Scenarios register themselves statically, so consumers link this library whole
+# (infobot_link_scenarios, cmake/InfobotTargets.cmake).
+infobot_scenario_library(infobot_gridworld
   minigrid.cpp
   grid_env.cpp
   multiroom.cpp

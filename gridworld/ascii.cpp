@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "gridworld/grid_env.h"
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::gridworld {
 

@@ -21,7 +21,7 @@
 #include <string>
 
 #include "gridworld/grid_env.h"
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::gridworld {
 

@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "render/canvas.h"
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::gridworld {
 

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::gridworld {
 

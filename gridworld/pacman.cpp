@@ -29,7 +29,7 @@
 
 #include "gridworld/grid_env.h"
 #include "render/canvas.h"
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::gridworld {
 

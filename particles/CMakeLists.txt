@@ -1,6 +1,6 @@
 # The particle world (Box2D) and its scenarios. No LibTorch. Scenarios register themselves
 # statically, so consumers link this library whole (infobot_link_scenarios).
-add_library(infobot_particles STATIC
+infobot_scenario_library(infobot_particles
   world.cpp
   common.cpp
   reference.cpp

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::particles {
 

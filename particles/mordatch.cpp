@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "particles/common.h"
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::particles {
 

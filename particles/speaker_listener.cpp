@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "particles/common.h"
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::particles {
 

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::render {
 

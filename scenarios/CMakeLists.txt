@@ -1,10 +1,8 @@
 # The scenario API: spaces, parameter tables, the registry, batched stepping. No LibTorch.
 add_library(infobot_scenarios STATIC
-  error.cpp
-  json_reader.cpp
   params.cpp
   scenario.cpp
   space.cpp
   vector_env.cpp
 )
-target_link_libraries(infobot_scenarios PUBLIC infobot_flags nlohmann_json::nlohmann_json)
+target_link_libraries(infobot_scenarios PUBLIC infobot_core)

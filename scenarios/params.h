@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "scenarios/json_reader.h"
+#include "core/json_reader.h"
 
 namespace infobot::scenarios {
 

@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "scenarios/params.h"
-#include "scenarios/rng.h"
+#include "core/rng.h"
 #include "scenarios/space.h"
 
 namespace infobot::render {

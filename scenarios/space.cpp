@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "scenarios/error.h"
+#include "core/error.h"
 
 namespace infobot::scenarios {
 

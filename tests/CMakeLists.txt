@@ -9,12 +9,12 @@ target_compile_options(infobot_catch_main PRIVATE -Wno-error=maybe-uninitialized
 # Environment and API tests: no LibTorch, quick to build.
 add_executable(infobot_core_tests
   alloc_counter.cpp
-  scenarios/error_test.cpp
+  core/error_test.cpp
   scenarios/params_test.cpp
   scenarios/vector_env_test.cpp
   scenarios/conformance_test.cpp
-  scenarios/experiment_test.cpp
-  scenarios/report_test.cpp
+  runner/experiment_test.cpp
+  runner/report_test.cpp
   gridworld/tmaze_test.cpp
   gridworld/minigrid_test.cpp
   gridworld/generators_test.cpp
@@ -58,3 +58,8 @@ set_tests_properties(cli:smoke PROPERTIES LABELS "cli")
 add_test(NAME cli:run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_test.sh $<TARGET_FILE:infobot>
                                    ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli:run PROPERTIES LABELS "cli" TIMEOUT 600)
+
+# The layering (DESIGN.md): no folder includes a higher one; no LibTorch below agents/.
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P
+                               ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
+set_tests_properties(layering PROPERTIES LABELS "core")

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "gridworld/grid_env.h"
-#include "scenarios/error.h"
+#include "core/error.h"
 #include "scenarios/vector_env.h"
 
 using namespace infobot;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "scenarios/rng.h"
+#include "core/rng.h"
 
 using namespace infobot;
 using namespace infobot::gridworld;

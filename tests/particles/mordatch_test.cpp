@@ -8,7 +8,7 @@
 #include <tuple>
 
 #include "particles/mordatch.h"
-#include "scenarios/error.h"
+#include "core/error.h"
 #include "scenarios/scenario.h"
 #include "scenarios/vector_env.h"
 

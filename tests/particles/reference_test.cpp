@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "scenarios/error.h"
+#include "core/error.h"
 #include "scenarios/scenario.h"
 #include "scenarios/vector_env.h"
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "particles/world.h"
-#include "scenarios/rng.h"
+#include "core/rng.h"
 
 using namespace infobot;
 using namespace infobot::particles;

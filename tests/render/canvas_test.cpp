@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "render/canvas.h"
-#include "scenarios/error.h"
+#include "core/error.h"
 #include "scenarios/scenario.h"
 #include "scenarios/vector_env.h"
 

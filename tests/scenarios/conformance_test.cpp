@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "scenarios/rng.h"
+#include "core/rng.h"
 #include "scenarios/scenario.h"
 #include "scenarios/vector_env.h"
 #include "tests/alloc_counter.h"

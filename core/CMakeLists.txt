@@ -1,0 +1,7 @@
+# The lowest layer: typed errors, the strict JSON reader, the random generator. Depends on nothing
+# of ours.
+add_library(infobot_core STATIC
+  error.cpp
+  json_reader.cpp
+)
+target_link_libraries(infobot_core PUBLIC infobot_flags nlohmann_json::nlohmann_json)

@@ -1,0 +1,24 @@
+# The experiment loader, the runner and the `infobot` command line.
+
+# No LibTorch: loading and validating experiments, run folders, reports, the launcher, rendering.
+add_library(infobot_runner STATIC
+  experiment.cpp
+  random_policy.cpp
+  render_run.cpp
+  heatmap.cpp
+  run_files.cpp
+  report.cpp
+  launcher.cpp
+)
+target_link_libraries(infobot_runner PUBLIC infobot_scenarios infobot_render infobot_agent_options)
+
+# LibTorch: one run's training loop and checkpoint evaluation.
+add_library(infobot_train STATIC train_run.cpp)
+target_link_libraries(infobot_train PUBLIC infobot_runner infobot_agents infobot_comm)
+target_precompile_headers(infobot_train REUSE_FROM infobot_agents)
+
+add_executable(infobot main.cpp)
+target_link_libraries(infobot PRIVATE infobot_train CLI11::CLI11)
+target_compile_definitions(infobot PRIVATE INFOBOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(infobot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+infobot_link_scenarios(infobot)

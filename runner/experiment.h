@@ -1,0 +1,109 @@
+// runner/experiment.h — the JSON experiment file: what to run, how long, on which seeds,
+// in which variants, evaluated how, compared with which published figures.
+//
+//   {
+//     "name": "tmaze_compare",                 required; letters, digits, '_', '-', '.' (a folder name)
+//     "description": "...",                    optional
+//     "scenario": {"name": "gridworld/tmaze",  required; a registered scenario (`infobot list`)
+//                  "params": {...}},           optional; checked against the scenario's table
+//     "agent": {"algorithm": "a2c",            "a2c" (default) | "ppo" | "reinforce" | "random"
+//               "network": {...},              agents/options.h (body, bottleneck, z_dim, ...)
+//               "options": {...},              the algorithm's options (lr, beta, n_steps, ...)
+//               "bonus": {...}},               exploration bonus (none | count | infobot)
+//     "budget": {"env_steps": 200000,          total environment steps per run (>= num_envs)
+//                "num_envs": 16},              instances stepped together
+//     "evaluation": {"every": 20000,           env steps between evaluations (0: at the end only)
+//                    "episodes": 100,          per evaluation scenario
+//                    "greedy": false,          true: mode actions and the bottleneck's mean;
+//                                              false: sampled, as in training (the default)
+//                    "scenarios": {"test": {"params": {"split": "test"}}}},
+//                                              extra scenarios: same scenario with these params
+//                                              merged on, or {"name": ..., "params": ...}; the
+//                                              training scenario is always evaluated as "train"
+//     "log": {"every": 4000},                  env steps between metrics rows (default budget / 50)
+//     "checkpoint": {"every": 40000},          env steps between checkpoints (default budget / 5)
+//     "seeds": [0, 1, 2],                      a list of distinct seeds, or a count N (0..N-1)
+//     "output": "runs",                        where runs/<name>/<variant>/seed-<k>/ go
+//     "reference": [{"metric": "eval/test/success", "value": 0.81, "source": "InfoBot Table 2"}],
+//     "variants": {"infobot": {}, "baseline": {"agent": {"network": {"bottleneck": "none"}}}}
+//   }
+//
+// Variants are JSON merge patches (RFC 7386: objects merge, null deletes, anything else replaces)
+// applied to the file without its "variants" key; a variant may carry its own "reference". Without
+// variants the file is one variant, "default". LoadPlan validates every variant completely (the
+// scenario is built, so cross-parameter rules are checked too) before anything runs; an error in
+// a variant's own keys is reported at its path in the file (/variants/<name>/...). Each run's
+// resolved config (every default filled in, "variant" and one seed) is itself a valid input.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "agents/options.h"
+#include "core/json_reader.h"
+#include "scenarios/scenario.h"
+
+namespace infobot::runner {
+
+struct EvalScenario {
+  std::string label;  // "train", "test", ...
+  scenarios::ScenarioPtr scenario;
+};
+
+struct Reference {
+  std::string metric;
+  double value = 0;
+  std::string source;
+};
+
+// One variant of an experiment (every seed of it).
+struct Experiment {
+  std::string name;
+  std::string description;
+  std::string variant = "default";
+  scenarios::ScenarioPtr scenario;
+  agents::AgentConfig agent;
+  int64_t env_steps = 200000;
+  int num_envs = 16;
+  int64_t eval_every = 0;  // 0: only at the end
+  int eval_episodes = 100;
+  bool eval_greedy = false;
+  std::vector<EvalScenario> eval_scenarios;  // "train" first
+  int64_t log_every = 0;
+  int64_t checkpoint_every = 0;
+  std::vector<uint64_t> seeds{0};
+  std::string output = "runs";
+  std::vector<Reference> references;
+  Json resolved;  // the fully resolved variant (all seeds)
+
+  bool evaluates() const { return eval_episodes > 0; }
+  // The resolved config of one run of this variant: `resolved` with "seeds": [seed].
+  Json RunConfig(uint64_t seed) const;
+};
+
+Experiment LoadExperiment(const Json& doc);
+Experiment LoadExperimentFile(const std::string& file);
+Experiment LoadExperimentText(const std::string& text, const std::string& source);
+
+// Command-line changes to a file, applied in this order: --set overrides on the document, then the
+// variant filter, then the seed count.
+struct PlanOptions {
+  std::vector<std::string> set;       // "path=value": path "a.b.c" or "/a/b/c"; value JSON, else a string
+  std::vector<std::string> variants;  // empty: all
+  int64_t seeds = 0;                  // > 0: seeds 0..N-1
+};
+
+struct Plan {
+  std::string name;
+  std::vector<Experiment> variants;
+};
+
+Plan LoadPlan(const Json& doc, const PlanOptions& options = {});
+Plan LoadPlanFile(const std::string& file, const PlanOptions& options = {});
+
+// Applies one "path=value" override to `doc` (creating objects on the way). ConfigError at
+// "--set <path>" when the path crosses a non-object.
+void ApplySet(Json& doc, const std::string& assignment);
+
+}  // namespace infobot::runner

@@ -1,0 +1,279 @@
+// tests/runner/experiment_test.cpp — the experiment loader: a valid file resolves completely, the
+// resolved config is itself valid, and a table of bad files each give their exact message.
+#include "runner/experiment.h"
+
+#include <catch2/catch.hpp>
+
+using namespace infobot;
+using namespace infobot::runner;
+
+namespace {
+const char* kGood = R"({
+  "name": "tmaze_random",
+  "scenario": {"name": "gridworld/tmaze", "params": {"corridor_length": 5}},
+  "agent": {"algorithm": "random"},
+  "budget": {"env_steps": 1000, "num_envs": 8},
+  "seeds": [0, 4]
+})";
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    LoadExperimentText(text, "exp.json");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+}  // namespace
+
+TEST_CASE("a valid experiment resolves every default, and the resolved config is valid", "[experiment]") {
+  const Experiment e = LoadExperimentText(kGood, "exp.json");
+  CHECK(e.name == "tmaze_random");
+  CHECK(e.num_envs == 8);
+  CHECK(e.env_steps == 1000);
+  CHECK(e.seeds == std::vector<uint64_t>{0, 4});
+  CHECK(e.resolved["scenario"]["params"]["corridor_length"] == 5);
+  CHECK(e.resolved["scenario"]["params"]["arm_length"] == 2);  // a default, filled in
+  // agent.fast: on by default and recorded (the two paths give different trajectories).
+  const Experiment a2c = LoadExperimentText(R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}})", "e");
+  CHECK(a2c.agent.fast);
+  CHECK(a2c.resolved["agent"]["fast"] == true);
+  CHECK_FALSE(LoadExperimentText(R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"fast": false}})", "e")
+                  .agent.fast);
+  const Experiment again = LoadExperiment(e.resolved);
+  CHECK(again.resolved == e.resolved);
+  CHECK(LoadExperimentText(R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "seeds": 3})", "e").seeds ==
+        std::vector<uint64_t>{0, 1, 2});
+}
+
+TEST_CASE("bad experiment files: one clear message each", "[experiment]") {
+  const std::vector<std::pair<std::string, std::string>> table = {
+      // 1. malformed JSON, with line and column
+      {"{\n  \"name\": \"x\",\n  \"scenario\": {\"name\": \"gridworld/tmaze\",}\n}",
+       "exp.json: invalid JSON at line 3, column 42: syntax error while parsing object key"},
+      // 2. empty file
+      {"  \n", "exp.json: the file is empty; expected a JSON object"},
+      // 3. the document is not an object
+      {"[1, 2]", "(document root): expected a JSON object, got an array"},
+      // 4. missing required key
+      {R"({"scenario": {"name": "gridworld/tmaze"}})", "/name: missing required key \"name\""},
+      // 5. unknown top-level key, with a suggestion
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "seed": [1]})",
+       "/seed: unknown key; did you mean \"seeds\"?"},
+      // 6. wrong type for the name
+      {R"({"name": 3, "scenario": {"name": "gridworld/tmaze"}})", "/name: expected a string, got 3"},
+      // 7. a name that cannot be a folder
+      {R"({"name": "a/b", "scenario": {"name": "gridworld/tmaze"}})", "/name: \"a/b\" is used as a folder name"},
+      // 8. unknown scenario, with a suggestion
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmase"}})",
+       "/scenario/name: unknown scenario \"gridworld/tmase\"; did you mean \"gridworld/tmaze\"?"},
+      // 9. unknown parameter, with a suggestion
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze", "params": {"corridor_lenght": 3}}})",
+       "/scenario/params/corridor_lenght: unknown key; did you mean \"corridor_length\"?"},
+      // 10. parameter of the wrong type
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze", "params": {"arm_length": "three"}}})",
+       "/scenario/params/arm_length: expected an integer in [1, 64], got \"three\""},
+      // 11. parameter out of range
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze", "params": {"corridor_length": 0}}})",
+       "/scenario/params/corridor_length: expected an integer in [1, 64], got 0"},
+      // 12. a choice outside its values
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze", "params": {"goal_side": "up"}}})",
+       "/scenario/params/goal_side: expected one of \"random\", \"left\" or \"right\", got \"up\""},
+      // 13. a rule across parameters
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze", "params": {"max_steps": 3}}})",
+       "/scenario/params/max_steps: must be at least corridor_length + arm_length = 6"},
+      // 14. a non-integer where an integer is needed
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "budget": {"num_envs": 2.5}})",
+       "/budget/num_envs: expected an integer in [1, 4096], got 2.5"},
+      // 15. a budget smaller than one step per instance
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "budget": {"env_steps": 4, "num_envs": 8}})",
+       "/budget/env_steps: must be at least num_envs (8)"},
+      // 16. an unknown algorithm, with the allowed values
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"algorithm": "randon"}})",
+       "/agent/algorithm: expected one of \"a2c\", \"ppo\", \"reinforce\" or \"random\", got \"randon\"; did you mean \"random\"?"},
+      // 17. duplicate seeds
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "seeds": [1, 2, 1]})",
+       "/seeds/2: seed 1 is listed twice"},
+      // 18. seeds of the wrong type
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "seeds": "0-3"})",
+       "/seeds: expected a list of seeds ([0, 1, 2]) or a seed count (3), got \"0-3\""},
+      // 19. an empty seed list
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "seeds": []})",
+       "/seeds: expected at least one seed, got an empty array"},
+      // 20. a negative seed
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "seeds": [-1]})",
+       "/seeds/0: expected an integer in [0, 9007199254740992], got -1"},
+      // 21. the scenario given as a string instead of an object
+      {R"({"name": "x", "scenario": "gridworld/tmaze"})", "/scenario: expected a JSON object, got \"gridworld/tmaze\""},
+      // 22. a boolean parameter given as a number... (tmaze has none: a float given a string)
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze", "params": {"step_cost": "0.1"}}})",
+       "/scenario/params/step_cost: expected a number in [0, 10], got \"0.1\""},
+      // 23. a network key misspelt
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"network": {"z_dims": 8}}})",
+       "/agent/network/z_dims: unknown key; did you mean \"z_dim\"?"},
+      // 24. another algorithm's option
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"algorithm": "a2c", "options": {"epochs": 4}}})",
+       "/agent/options/epochs: unknown key"},
+      // 25. a random agent given a network (it would be silently unused)
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"algorithm": "random", "network": {}}})",
+       "/agent/network: unknown key"},
+      // 26. the infobot bonus without its checkpoint
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"bonus": {"type": "infobot"}}})",
+       "/agent/bonus/checkpoint: the infobot bonus needs the training checkpoint"},
+      // 27. an evaluation scenario with a bad parameter (merged onto the training scenario's)
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "evaluation": {"scenarios": {"long": {"params": {"corridor_length": 99}}}}})",
+       "/evaluation/scenarios/long/params/corridor_length: expected an integer in [1, 64], got 99"},
+      // 28. a reference without its source
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "reference": {"metric": "return", "value": 1}})",
+       "/reference/source: missing required key \"source\""},
+      // 29. a learning rate out of range
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"options": {"lr": 5}}})",
+       "/agent/options/lr: expected a number in [1e-08, 1], got 5"},
+      // 30. the listener gate on a scenario without messages
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"comm": {"mode": "gate"}}})",
+       "/agent/comm/mode: the gate withholds messages received on the goal channel, and gridworld/tmaze's goal channel holds none"},
+      // 31a. positive signalling with another trainer
+      {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"algorithm": "ppo", "comm": {"signal_coef": 0.1}}})",
+       "/agent/comm/signal_coef: positive signalling is implemented for a2c only (algorithm is \"ppo\")"},
+      // 31b. the differentiable channel with another trainer, or without messages delivered
+      {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"algorithm": "ppo", "comm": {"differentiable": true}}})",
+       "/agent/comm/differentiable: the differentiable channel is implemented for a2c only (algorithm is \"ppo\")"},
+      {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"comm": {"mode": "off", "differentiable": true}}})",
+       "/agent/comm/differentiable: needs \"mode\": \"on\" (messages delivered), got \"off\""},
+      // 31. a gate threshold without the gate
+      {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"comm": {"tau": 0.1}}})",
+       "/agent/comm/tau: tau is the gate's threshold; it needs \"mode\": \"gate\""},
+      // 31c. the raw-kernel switch is a boolean
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"fast": "yes"}})", "/agent/fast: "},
+      // 32. the gate with another trainer
+      {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"algorithm": "ppo", "comm": {"mode": "gate"}}})",
+       "/agent/comm/mode: the listener gate is implemented for \"a2c\" only"},
+  };
+  REQUIRE(table.size() >= 15);
+  for (size_t i = 0; i < table.size(); ++i) {
+    INFO("case " << i + 1 << ": " << table[i].first);
+    CHECK_THAT(ErrorOf(table[i].first), Catch::StartsWith(table[i].second));
+  }
+}
+
+TEST_CASE("a missing file is a config error naming it", "[experiment]") {
+  CHECK_THROWS_WITH(LoadExperimentFile("/nonexistent/exp.json"),
+                    "/nonexistent/exp.json: cannot open the file (does it exist and is it readable?)");
+}
+
+TEST_CASE("errors from a file carry the file name before the path", "[experiment]") {
+  const std::string file = "experiment_test_tmp.json";
+  {
+    std::FILE* f = std::fopen(file.c_str(), "w");
+    REQUIRE(f);
+    std::fputs(R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "budget": {"num_envs": 0}})", f);
+    std::fclose(f);
+  }
+  CHECK_THROWS_WITH(LoadExperimentFile(file),
+                    "experiment_test_tmp.json:/budget/num_envs: expected an integer in [1, 4096], got 0");
+  std::remove(file.c_str());
+}
+
+// ---- plans: variants, merge patches, --set ----
+
+namespace {
+const char* kPlan = R"({
+  "name": "cmp",
+  "scenario": {"name": "gridworld/tmaze", "params": {"corridor_length": 3}},
+  "agent": {"algorithm": "a2c", "network": {"z_dim": 8}, "options": {"beta": 0.05}},
+  "budget": {"env_steps": 2000, "num_envs": 4},
+  "seeds": 2,
+  "variants": {
+    "infobot": {},
+    "baseline": {"agent": {"network": {"bottleneck": "none"}}},
+    "zero_kl": {"agent": {"options": {"beta": 0}}, "reference": {"metric": "return", "value": 0.5, "source": "paper"}},
+    "no_z": {"agent": {"network": {"z_dim": null}}}
+  }
+})";
+
+std::string PlanError(const std::string& text, const PlanOptions& o = {}) {
+  try {
+    LoadPlan(ParseJson(text, "p.json"), o);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+}  // namespace
+
+TEST_CASE("variants are JSON merge patches onto the base", "[experiment]") {
+  const Plan plan = LoadPlan(ParseJson(kPlan, "p.json"));
+  REQUIRE(plan.variants.size() == 4);
+  auto find = [&](const std::string& v) -> const Experiment& {
+    for (const auto& e : plan.variants)
+      if (e.variant == v) return e;
+    FAIL("no variant " << v);
+    return plan.variants[0];
+  };
+  CHECK(find("infobot").agent.network.bottleneck == "kl");
+  CHECK(find("infobot").agent.network.z_dim == 8);           // the base's value
+  CHECK(find("baseline").agent.network.bottleneck == "none");  // objects merge...
+  CHECK(find("baseline").agent.network.z_dim == 8);            // ...keeping the base's other keys
+  CHECK(find("baseline").agent.a2c.common.beta == 0.05);
+  CHECK(find("zero_kl").agent.a2c.common.beta == 0.0);
+  CHECK(find("no_z").agent.network.z_dim == 16);  // null deletes the base's key: the default returns
+  REQUIRE(find("zero_kl").references.size() == 1);
+  CHECK(find("infobot").references.empty());
+  for (const auto& e : plan.variants) {
+    CHECK(e.seeds == std::vector<uint64_t>{0, 1});
+    CHECK(e.scenario->params().Int("corridor_length") == 3);
+    // Each run's resolved config is itself a valid input and resolves to itself.
+    const Json run = e.RunConfig(1);
+    const Experiment again = LoadExperiment(run);
+    CHECK(again.resolved == run);
+    CHECK(again.variant == e.variant);
+    CHECK(again.seeds == std::vector<uint64_t>{1});
+  }
+  // Arrays replace (merge patch does not merge arrays).
+  const Plan arr = LoadPlan(ParseJson(R"({"name": "a", "scenario": {"name": "gridworld/tmaze"},
+      "agent": {"network": {"actor_hidden": [64, 64]}},
+      "variants": {"wide": {"agent": {"network": {"actor_hidden": [256]}}}}})", "a.json"));
+  CHECK(arr.variants[0].agent.network.actor_hidden == std::vector<int>{256});
+}
+
+TEST_CASE("plans: --set overrides, the variant filter and the seed count", "[experiment]") {
+  PlanOptions o;
+  o.set = {"agent.options.lr=0.002", "/budget/num_envs=2", "scenario.params.goal_side=left", "description=quick"};
+  o.variants = {"baseline"};
+  o.seeds = 3;
+  const Plan plan = LoadPlan(ParseJson(kPlan, "p.json"), o);
+  REQUIRE(plan.variants.size() == 1);
+  const Experiment& e = plan.variants[0];
+  CHECK(e.variant == "baseline");
+  CHECK(e.agent.a2c.common.lr == 0.002);
+  CHECK(e.num_envs == 2);
+  CHECK(e.scenario->params().Str("goal_side") == "left");  // a bare word is a string
+  CHECK(e.description == "quick");
+  CHECK(e.seeds == std::vector<uint64_t>{0, 1, 2});
+  // --set reaches into variants too, and a value that does not fit is reported where it lands.
+  PlanOptions v;
+  v.set = {"variants.baseline.agent.network.z_dim=0"};
+  CHECK_THAT(PlanError(kPlan, v), Catch::StartsWith("/variants/baseline/agent/network/z_dim: expected an integer in [1, 1024], got 0"));
+  PlanOptions bad;
+  bad.set = {"seeds.x=1"};
+  CHECK_THAT(PlanError(kPlan, bad), Catch::StartsWith("--set seeds.x: 'seeds' is 2, not an object"));
+  bad.set = {"lr"};
+  CHECK_THAT(PlanError(kPlan, bad), Catch::StartsWith("--set: expected path=value"));
+  PlanOptions unknown;
+  unknown.variants = {"basline"};
+  CHECK_THAT(PlanError(kPlan, unknown), Catch::StartsWith("--variant: no variant \"basline\"; did you mean \"baseline\"?"));
+}
+
+TEST_CASE("an error in a variant names the variant's path", "[experiment]") {
+  CHECK_THAT(PlanError(R"({"name": "x", "scenario": {"name": "gridworld/tmaze"},
+      "variants": {"a": {}, "b": {"agent": {"network": {"bodyy": "mlp"}}}}})"),
+             Catch::StartsWith("/variants/b/agent/network/bodyy: unknown key; did you mean \"body\"?"));
+  // An error in the base is reported at the base's path.
+  CHECK_THAT(PlanError(R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "budget": {"num_envs": 0},
+      "variants": {"a": {}}})"),
+             Catch::StartsWith("/budget/num_envs: expected an integer in [1, 4096], got 0"));
+  CHECK_THAT(PlanError(R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "variants": {"a/b": {}}})"),
+             Catch::StartsWith("/variants/a~1b: \"a/b\" is used as a folder name"));
+  CHECK_THAT(PlanError(R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "variants": []})"),
+             Catch::StartsWith("/variants: expected an object of named merge patches"));
+}

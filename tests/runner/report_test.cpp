@@ -1,0 +1,109 @@
+// tests/runner/report_test.cpp — the report's statistics against hand-computed values, the
+// metrics files' resume cut (including a torn last line), and atomic writes.
+#include "runner/report.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "runner/run_files.h"
+
+using namespace infobot;
+using namespace infobot::runner;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path TempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("infobot_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void Summary(const fs::path& dir, const std::string& status, const Json& final_values) {
+  fs::create_directories(dir);
+  WriteFileAtomic((dir / "summary.json").string(), Json{{"status", status}, {"final", final_values}}.dump());
+}
+
+}  // namespace
+
+TEST_CASE("report: mean, sample std and the t-interval over seeds, with references", "[report]") {
+  const fs::path root = TempDir("report") / "exp";
+  // Variant a: success 0.2, 0.4, 0.9 -> mean 0.5, std sqrt(((.3)^2 + (.1)^2 + (.4)^2) / 2) = sqrt(0.13).
+  Summary(root / "a" / "seed-0", "complete", {{"success", 0.2}, {"return", 1.0}});
+  Summary(root / "a" / "seed-1", "complete", {{"success", 0.4}, {"return", 2.0}});
+  Summary(root / "a" / "seed-2", "complete", {{"success", 0.9}, {"return", 3.0}});
+  WriteFileAtomic((root / "a" / "seed-0" / "config.json").string(),
+                  Json{{"reference", {{{"metric", "success"}, {"value", 0.81}, {"source", "InfoBot Table 2"}}}}}.dump());
+  // Variant b: one complete run (no interval) and one interrupted run (left out).
+  Summary(root / "b" / "seed-0", "complete", {{"success", 0.7}});
+  Summary(root / "b" / "seed-1", "interrupted", {{"success", 0.0}});
+  // Variant c reports other metrics than a (a random-policy variant has no KL): its runs still count.
+  Summary(root / "c" / "seed-0", "complete", {{"return", 5.0}});
+  const ReportResult r = WriteReport(root.string());
+  const MetricStats* a = nullptr;
+  const MetricStats* b = nullptr;
+  for (const auto& s : r.stats) {
+    if (s.variant == "a" && s.metric == "success") a = &s;
+    if (s.variant == "b" && s.metric == "success") b = &s;
+  }
+  REQUIRE(a);
+  REQUIRE(b);
+  CHECK(a->n == 3);
+  CHECK(a->mean == Approx(0.5));
+  CHECK(a->std == Approx(std::sqrt(0.13)));
+  const double half = 4.303 * std::sqrt(0.13) / std::sqrt(3.0);
+  CHECK(a->ci_low == Approx(0.5 - half));
+  CHECK(a->ci_high == Approx(0.5 + half));
+  CHECK(a->has_reference);
+  CHECK(a->reference == 0.81);
+  CHECK(a->source == "InfoBot Table 2");
+  CHECK(b->n == 1);
+  CHECK(b->mean == 0.7);
+  CHECK(std::isnan(b->ci_low));
+  REQUIRE(r.incomplete.size() == 1);
+  CHECK_THAT(r.incomplete[0], Catch::Contains("seed-1 (interrupted)"));
+  const std::string csv = ReadFile(r.csv_path);
+  CHECK_THAT(csv, Catch::Contains("a,success,3,0.5,0.3606,"));
+  CHECK_THAT(csv, Catch::Contains(",0.81,InfoBot Table 2"));
+  CHECK_THAT(r.markdown, Catch::Contains("| success | 0.5 ± 0.3606 ["));
+  CHECK_THAT(r.markdown, Catch::Contains("*paper 0.81*"));
+  CHECK_THAT(r.markdown, Catch::Contains("| runs | 3 | 1 | 1 |"));
+  CHECK(StudentT95(1) == 12.706);
+  CHECK(StudentT95(1000) == 1.96);
+  REQUIRE_THROWS_WITH(WriteReport((root / "nothing").string()), Catch::Contains("no experiment folder"));
+  fs::create_directories(root.parent_path() / "empty");
+  REQUIRE_THROWS_WITH(WriteReport((root.parent_path() / "empty").string()), Catch::Contains("holds no runs"));
+}
+
+TEST_CASE("metrics files: a resumed run cuts them back to its checkpoint, torn lines included", "[report]") {
+  const fs::path dir = TempDir("metrics");
+  const std::vector<std::string> cols = {"step", "update", "return"};
+  {
+    MetricsWriter w(dir.string(), cols, -1);
+    for (int u = 1; u <= 5; ++u) w.Write(Json{{"step", 10 * u}, {"update", u}, {"return", u == 3 ? Json() : Json(0.5 * u)}});
+  }
+  {  // a process killed mid-write leaves half a line
+    std::ofstream f(dir / "metrics.csv", std::ios::app);
+    f << "60,6";
+  }
+  MetricsTable t = ReadMetricsCsv((dir / "metrics.csv").string());
+  REQUIRE(t.rows.size() == 5);
+  CHECK(std::isnan(t.rows[2][2]));  // an empty cell
+  {
+    MetricsWriter w(dir.string(), cols, 3);  // resume from the checkpoint at update 3
+    w.Write(Json{{"step", 40}, {"update", 4}, {"return", 9.0}});
+  }
+  t = ReadMetricsCsv((dir / "metrics.csv").string());
+  REQUIRE(t.rows.size() == 4);
+  CHECK(t.rows[3][1] == 4);
+  CHECK(t.rows[3][2] == 9.0);
+  const std::string jsonl = ReadFile((dir / "metrics.jsonl").string());
+  CHECK(std::count(jsonl.begin(), jsonl.end(), '\n') == 4);
+  CHECK_THAT(jsonl, Catch::Contains("{\"return\":9.0,\"step\":40,\"update\":4}"));
+  // Another column set is refused rather than mixed in.
+  REQUIRE_THROWS_WITH(MetricsWriter(dir.string(), {"step", "update"}, 3), Catch::Contains("columns differ"));
+  REQUIRE_THROWS_WITH(WriteFileAtomic("/nonexistent/dir/x.json", "{}"), Catch::Contains("/nonexistent/dir/x.json"));
+}
