@@ -10,7 +10,12 @@ add_library(infobot_agents STATIC
   policy.cpp
   fast_mlp.cpp
   fused_a2c.cpp
+  env_tensors.cpp
   trainer.cpp
+  checkpoint.cpp
+  explore/visit_counts.cpp
+  explore/count.cpp
+  explore/infobot.cpp
   a2c.cpp
   ppo.cpp
   reinforce.cpp

@@ -111,7 +111,7 @@ UpdateStats A2C::FusedUpdate() {
 
     t0 = Clock::now();
     if (bonus_) {
-      const auto b = bonus_->Compute(bonus_obs, bonus_goal).contiguous();
+      const auto b = bonus_->Reward(bonus_obs, bonus_goal).contiguous();
       stats.bonus += b.mean().item<double>() / T;
       for (int i = 0; i < N; ++i) r[i] += b.data_ptr<float>()[i];
     }
@@ -228,7 +228,7 @@ UpdateStats A2C::Update() {
 
     t0 = Clock::now();
     if (bonus_) {
-      const auto b = bonus_->Compute(obs_, goal_);
+      const auto b = bonus_->Reward(obs_, goal_);
       stats.bonus += b.mean().item<double>() / T;
       r = r + b;
     }

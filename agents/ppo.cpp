@@ -71,7 +71,7 @@ UpdateStats PPO::Update() {
 
     t0 = Clock::now();
     if (bonus_) {
-      const auto b = bonus_->Compute(obs_, goal_);
+      const auto b = bonus_->Reward(obs_, goal_);
       stats.bonus += b.mean().item<double>() / T;
       r = r + b;
     }

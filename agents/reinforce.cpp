@@ -61,7 +61,7 @@ UpdateStats Reinforce::Update() {
     const auto done = io_.Done();
     io_.CollectEpisodes(&episode_log_, common_.episode_window, &episodes_);
     stats.seconds_env += Since(t0);
-    if (bonus_) r = r + bonus_->Compute(obs_, goal_);
+    if (bonus_) r = r + bonus_->Reward(obs_, goal_);
     rewards.push_back((r - beta * kl) * live);  // the modified reward, zero after the episode's end
     env_steps_ += static_cast<int64_t>(live.sum().item<double>()) / std::max(1, env_.info().num_agents());
     live = live * (1.0 - done);

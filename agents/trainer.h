@@ -1,9 +1,7 @@
-// agents/trainer.h — what the three trainers (a2c.cpp, ppo.cpp, reinforce.cpp) share: options
-// common to all, the bridge between the VectorEnv's float buffers and tensors, the episode log,
-// exploration bonuses, the NaN guard, and checkpoints. Each algorithm's loop lives in its own file.
-//
-// Multi-agent scenarios are trained with parameter sharing: the B instances x A agents become
-// N = B*A rows of one batch (all agents must then declare the same spaces).
+// agents/trainer.h — what the trainers (a2c.cpp, ppo.cpp, reinforce.cpp) share: the episode log,
+// the exploration bonus (explore/bonus.h), the goal filter and provider, the NaN guard, and
+// checkpoints (checkpoint.cpp). Each algorithm's loop lives in its own file. Rows are
+// instance-major, agent-minor (env_tensors.h: parameter sharing across agents).
 //
 // The objective of every trainer is the InfoBot one, E[r - beta * KL(p(z|s,g) || q(z|s))]:
 // the per-step KL (detached) is subtracted from the reward that enters the returns, and beta * KL
@@ -18,18 +16,12 @@
 #include <vector>
 
 #include "agents/pch.h"
+#include "agents/env_tensors.h"
+#include "agents/explore/bonus.h"
 #include "agents/goal_provider.h"
 #include "agents/policy.h"
-#include "scenarios/vector_env.h"
 
 namespace infobot::agents {
-
-// Finished episodes, as the VectorEnv reports them.
-struct EpisodeRecord {
-  float ret = 0;
-  int length = 0;
-  std::vector<float> metrics;
-};
 
 // What one update reports (every value a plain number, for the metrics files).
 struct UpdateStats {
@@ -44,15 +36,6 @@ struct UpdateStats {
   std::vector<std::pair<std::string, double>> filter_stats;
   int64_t episodes = 0;                                          // finished so far
   double seconds_env = 0, seconds_forward = 0, seconds_backward = 0;  // this update's split
-};
-
-// An exploration bonus added to the environment reward (count-based, or the InfoBot transfer bonus).
-class Bonus {
- public:
-  virtual ~Bonus() = default;
-  // obs: [N, ...] (the observations the actions were taken from), goal: [N, G]; returns [N].
-  virtual torch::Tensor Compute(const torch::Tensor& obs, const torch::Tensor& goal) = 0;
-  virtual std::string name() const = 0;
 };
 
 // Transforms the goal channel before the policy sees it: the communication gate (comm/gate.h)
@@ -75,33 +58,6 @@ class GoalFilter {
     for (size_t k = 0; k < names.size(); ++k) out.emplace_back(names[k], values[k]);
     return out;
   }
-};
-
-// Tensors <-> VectorEnv buffers, rows = instance-major, agent-minor.
-class EnvTensors {
- public:
-  explicit EnvTensors(scenarios::VectorEnv& env);
-  int rows() const { return rows_; }
-  const NetworkShape& shape() const { return shape_; }
-  torch::Tensor Obs() const;        // [N, obs_shape...]
-  torch::Tensor Goal() const;       // [N, G]
-  torch::Tensor FinalObs() const;   // last observation of the episodes that ended on this step
-  torch::Tensor FinalGoal() const;
-  torch::Tensor Reward() const;     // [N]
-  torch::Tensor Terminated() const; // [N] float 0/1 (instance flag repeated per agent)
-  torch::Tensor Truncated() const;
-  torch::Tensor Done() const;       // terminated or truncated
-  torch::Tensor Labels() const;     // [N, L] int64: the scenario's labels of each row's current state (-1: none)
-  void WriteActions(const torch::Tensor& discrete, const torch::Tensor& continuous);
-  // Appends the episodes that ended on the last step.
-  void CollectEpisodes(std::deque<EpisodeRecord>* log, size_t window, int64_t* count) const;
-  scenarios::VectorEnv& env() { return env_; }
-
- private:
-  torch::Tensor Rows(const float* data, int per_agent_size) const;
-  scenarios::VectorEnv& env_;
-  NetworkShape shape_;
-  int agents_, rows_;
 };
 
 // Shared state and services of a trainer; the algorithm files derive from it.
@@ -152,8 +108,9 @@ class Trainer {
   int64_t updates() const { return updates_; }
   const std::deque<EpisodeRecord>& episodes() const { return episode_log_; }
 
-  // Atomic (temporary file + rename). Holds the network, optimiser, generator, counters and the
-  // environments' state, so a loaded checkpoint continues with the exact same next update.
+  // Atomic (temporary file + rename). Holds the network, optimiser, generator, counters, the
+  // environments' state and the bonus's, so a loaded checkpoint continues with the exact same next
+  // update (agents/checkpoint.h lists the entries; defined in checkpoint.cpp).
   void SaveCheckpoint(const std::string& path) const;
   // A corrupt file, or one of another algorithm, network or scenario, is a RuntimeError that says so.
   void LoadCheckpoint(const std::string& path);
@@ -210,36 +167,5 @@ class Trainer {
   int64_t env_steps_ = 0, updates_ = 0, episodes_ = 0;
   std::deque<EpisodeRecord> episode_log_;
 };
-
-// Count-based bonus beta / sqrt(c(s)), c counting visits of the exact observation (hashed bytes);
-// c starts at 1 for a new state and grows after each visit.
-class CountBonus : public Bonus {
- public:
-  explicit CountBonus(double beta) : beta_(beta) {}
-  torch::Tensor Compute(const torch::Tensor& obs, const torch::Tensor& goal) override;
-  std::string name() const override { return "count"; }
-
- private:
-  double beta_;
-  std::unordered_map<uint64_t, int64_t> counts_;
-};
-
-// The InfoBot transfer bonus (Algorithm 1): beta * KL(p_enc(z|s,g) || q(z|s)) / sqrt(c(s)) from a
-// frozen encoder (and prior) loaded from a training checkpoint; c(s) as in CountBonus.
-class InfoBotBonus : public Bonus {
- public:
-  InfoBotBonus(Policy frozen, double beta) : frozen_(std::move(frozen)), beta_(beta) {}
-  // Loads the bottleneck of a checkpoint's policy. `shape` must match the checkpoint's.
-  static std::shared_ptr<InfoBotBonus> FromCheckpoint(const std::string& path, const NetworkShape& shape, double beta);
-  torch::Tensor Compute(const torch::Tensor& obs, const torch::Tensor& goal) override;
-  std::string name() const override { return "infobot_kl"; }
-
- private:
-  Policy frozen_;
-  double beta_;
-  std::unordered_map<uint64_t, int64_t> counts_;
-};
-
-uint64_t HashRow(const float* data, int64_t n);
 
 }  // namespace infobot::agents

@@ -7,6 +7,8 @@
 #include <filesystem>
 
 #include "agents/a2c.h"
+#include "agents/explore/count.h"
+#include "agents/explore/infobot.h"
 #include "agents/evaluate.h"
 #include "agents/fast_mlp.h"
 #include "agents/ppo.h"

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "agents/a2c.h"
+#include "agents/explore/count.h"
 #include "agents/fast_mlp.h"
 #include "agents/policy.h"
 #include "tests/agents/learning_util.h"

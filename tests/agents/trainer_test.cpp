@@ -7,6 +7,8 @@
 #include <fstream>
 
 #include "agents/a2c.h"
+#include "agents/explore/count.h"
+#include "agents/explore/infobot.h"
 #include "agents/ppo.h"
 #include "tests/agents/learning_util.h"
 
@@ -56,6 +58,35 @@ TEST_CASE("a checkpoint round trip reproduces the same next update", "[trainer][
   CHECK(b.a2c->env_steps() == 20 * 5 * 8);
   CHECK(b.a2c->updates() == 20);
   CHECK(Losses(*b.a2c, 3) == next);
+  std::remove(path.c_str());
+}
+
+TEST_CASE("a checkpoint holds the count bonus's visits: a resumed bonus run continues exactly", "[trainer][checkpoint][bonus]") {
+  const std::string path = Tmp("bonus.pt");
+  auto bonuses = [](Trainer& t, int updates) {  // losses and the mean bonus of each update
+    std::vector<double> out;
+    for (int u = 0; u < updates; ++u) {
+      const auto st = t.Update();
+      out.insert(out.end(), {st.policy_loss, st.value_loss, st.kl, st.bonus});
+    }
+    return out;
+  };
+  Setup a(7);
+  auto count = std::make_shared<CountBonus>(0.1);
+  a.a2c->SetBonus(count);
+  bonuses(*a.a2c, 20);
+  a.a2c->SaveCheckpoint(path);
+  const size_t states = count->counts().size();
+  REQUIRE(states > 1);
+  const auto next = bonuses(*a.a2c, 3);
+  Setup b(99);
+  auto resumed = std::make_shared<CountBonus>(0.1);
+  b.a2c->SetBonus(resumed);
+  b.a2c->LoadCheckpoint(path);
+  CHECK(resumed->counts().size() == states);
+  CHECK(bonuses(*b.a2c, 3) == next);
+  Setup c(99);  // a checkpoint with a bonus does not continue a run without one, nor the reverse
+  CHECK_THROWS_WITH(c.a2c->LoadCheckpoint(path), Catch::Contains("its bonus is \"count\", this run's is \"none\""));
   std::remove(path.c_str());
 }
 
@@ -162,10 +193,10 @@ TEST_CASE("count bonus: beta / sqrt(c), c starting at 1 and counting each visit"
   CountBonus bonus(0.5);
   const auto a = torch::tensor({{1.f, 0.f}}), b = torch::tensor({{0.f, 1.f}});
   const auto g = torch::zeros({1, 0});
-  CHECK(bonus.Compute(a, g).item<float>() == Approx(0.5));
-  CHECK(bonus.Compute(a, g).item<float>() == Approx(0.5 / std::sqrt(2.0)));
-  CHECK(bonus.Compute(b, g).item<float>() == Approx(0.5));
-  CHECK(bonus.Compute(a, g).item<float>() == Approx(0.5 / std::sqrt(3.0)));
+  CHECK(bonus.Reward(a, g).item<float>() == Approx(0.5));
+  CHECK(bonus.Reward(a, g).item<float>() == Approx(0.5 / std::sqrt(2.0)));
+  CHECK(bonus.Reward(b, g).item<float>() == Approx(0.5));
+  CHECK(bonus.Reward(a, g).item<float>() == Approx(0.5 / std::sqrt(3.0)));
 }
 
 TEST_CASE("InfoBot bonus: a frozen encoder from a checkpoint, KL / sqrt(c)", "[bonus][checkpoint]") {
@@ -178,8 +209,8 @@ TEST_CASE("InfoBot bonus: a frozen encoder from a checkpoint, KL / sqrt(c)", "[b
   const auto obs = io.Obs().slice(0, 0, 1), goal = io.Goal().slice(0, 0, 1);
   torch::NoGradGuard no_grad;
   const double kl = a.policy->forward(obs, goal, torch::Tensor(), torch::Tensor()).kl.item<double>();
-  CHECK(bonus->Compute(obs, goal).item<double>() == Approx(2.0 * kl));
-  CHECK(bonus->Compute(obs, goal).item<double>() == Approx(2.0 * kl / std::sqrt(2.0)));
+  CHECK(bonus->Reward(obs, goal).item<double>() == Approx(2.0 * kl));
+  CHECK(bonus->Reward(obs, goal).item<double>() == Approx(2.0 * kl / std::sqrt(2.0)));
   NetworkShape other = testing::ShapeOf(a.env);
   other.goal_dim = 3;
   CHECK_THROWS_WITH(InfoBotBonus::FromCheckpoint(path, other, 1.0), Catch::Contains("was trained on observations/goals"));

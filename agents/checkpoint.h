@@ -1,0 +1,29 @@
+// agents/checkpoint.h — reading infobot checkpoint files. Writing and loading a trainer's whole
+// state are Trainer::SaveCheckpoint / LoadCheckpoint (trainer.h), defined in checkpoint.cpp.
+//
+// A checkpoint is a LibTorch archive holding:
+//   metadata    JSON string: format, algorithm, scenario, num_envs, network, shape, goal_predictor,
+//               bonus (what must match for a checkpoint to continue a run)
+//   policy      the network's parameters and buffers (the goal-prediction head with them)
+//   optimizer   the optimiser's state
+//   generator   the trainer's random generator
+//   env_state   uint8 [bytes]: every environment instance's state (Env::SaveState)
+//   counters    int64 [3]: env steps, updates, finished episodes
+//   obs, goal, hidden   the current observation, goal and recurrent state
+//   episodes    float [window x (2 + metrics)]: the episode window (return, length, metrics)
+//   bonus       the exploration bonus's state (agents/explore/bonus.h), when the run has one
+#pragma once
+
+#include <string>
+
+#include "agents/pch.h"
+#include "core/json_reader.h"
+
+namespace infobot::agents {
+
+// Opens `path` and reads its metadata. `what` names the file in messages ("checkpoint",
+// "encoder checkpoint"). RuntimeError when the file is missing, unreadable or not an infobot
+// checkpoint.
+Json OpenCheckpoint(const std::string& path, const std::string& what, torch::serialize::InputArchive* archive);
+
+}  // namespace infobot::agents

@@ -1,0 +1,53 @@
+// agents/env_tensors.h — the bridge between a VectorEnv's float buffers and LibTorch tensors, and
+// the finished-episode records the trainers keep.
+//
+// Multi-agent scenarios are trained with parameter sharing: the B instances x A agents become
+// N = B*A rows of one batch, instance-major and agent-minor (all agents must then declare the same
+// spaces).
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+#include "agents/pch.h"
+#include "agents/policy.h"
+#include "scenarios/vector_env.h"
+
+namespace infobot::agents {
+
+// Finished episodes, as the VectorEnv reports them.
+struct EpisodeRecord {
+  float ret = 0;
+  int length = 0;
+  std::vector<float> metrics;
+};
+
+// Tensors <-> VectorEnv buffers, rows = instance-major, agent-minor.
+class EnvTensors {
+ public:
+  explicit EnvTensors(scenarios::VectorEnv& env);
+  int rows() const { return rows_; }
+  const NetworkShape& shape() const { return shape_; }
+  torch::Tensor Obs() const;        // [N, obs_shape...]
+  torch::Tensor Goal() const;       // [N, G]
+  torch::Tensor FinalObs() const;   // last observation of the episodes that ended on this step
+  torch::Tensor FinalGoal() const;
+  torch::Tensor Reward() const;     // [N]
+  torch::Tensor Terminated() const; // [N] float 0/1 (instance flag repeated per agent)
+  torch::Tensor Truncated() const;
+  torch::Tensor Done() const;       // terminated or truncated
+  torch::Tensor Labels() const;     // [N, L] int64: the scenario's labels of each row's current state (-1: none)
+  void WriteActions(const torch::Tensor& discrete, const torch::Tensor& continuous);
+  // Appends the episodes that ended on the last step.
+  void CollectEpisodes(std::deque<EpisodeRecord>* log, size_t window, int64_t* count) const;
+  scenarios::VectorEnv& env() { return env_; }
+
+ private:
+  torch::Tensor Rows(const float* data, int per_agent_size) const;
+  scenarios::VectorEnv& env_;
+  NetworkShape shape_;
+  int agents_, rows_;
+};
+
+}  // namespace infobot::agents
