@@ -70,6 +70,34 @@ PY
 )
 [ $rc = 0 ] && [ "$same" = same ] && ok resume-after-sigkill || bad "resume-after-sigkill ($same)" k2.out k2.err
 
+# 3b. The same with the count bonus on: its visit counts are in the checkpoint, so the resumed
+# run's final metrics (the bonus column among them) equal an uninterrupted run's.
+# (A budget long enough that the kill lands mid-run; the check says so when it did not.)
+withbonus=(--variant infobot --seeds 1 --set agent.bonus.type=count --set agent.bonus.beta=0.05
+           --set budget.env_steps=240000 --set evaluation.every=80000)
+"$bin" run exp.json "${withbonus[@]}" --out bonus_full >b1.out 2>b1.err
+setsid "$bin" run exp.json "${withbonus[@]}" --out bonus_killed >b2.out 2>b2.err &
+pid=$!
+for _ in $(seq 1 300); do
+  [ -f bonus_killed/cli_run/infobot/seed-0/checkpoints/latest.json ] && break
+  sleep 0.05
+done
+kill -9 -- -"$(ps -o pgid= -p $pid | tr -d ' ')" 2>/dev/null
+wait $pid 2>/dev/null
+if grep -q '"complete"' bonus_killed/cli_run/infobot/seed-0/summary.json 2>/dev/null; then
+  echo "note: the bonus run finished before it could be killed; its resume check is vacuous"
+fi
+"$bin" run exp.json "${withbonus[@]}" --out bonus_killed --resume >b3.out 2>b3.err; rc=$?
+same=$($py - <<'PY'
+import json
+a = json.load(open("bonus_full/cli_run/infobot/seed-0/summary.json"))
+b = json.load(open("bonus_killed/cli_run/infobot/seed-0/summary.json"))
+ok = a["final"] == b["final"] and b["status"] == "complete" and a["final"].get("bonus", 0) > 0
+print("same" if ok else "differ: %s vs %s" % (a["final"], b["final"]))
+PY
+)
+[ $rc = 0 ] && [ "$same" = same ] && ok resume-after-sigkill-bonus || bad "resume-after-sigkill-bonus ($same)" b1.err b3.out b3.err
+
 # 4. Ctrl-C: the job finishes its update, checkpoints and exits, status 130; --resume completes it.
 # (A budget it cannot finish before the signal; equality after a resume is checked above.)
 long=(--variant baseline --seeds 1 --out stopped --set budget.env_steps=2000000)
