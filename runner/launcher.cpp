@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -32,6 +33,7 @@ constexpr int kMaxJobs = 256;
 volatile sig_atomic_t g_interrupted = 0;
 volatile pid_t g_children[kMaxJobs];
 
+// SIGINT and SIGTERM: no new job starts, and every running job gets SIGINT.
 void OnSignal(int) {
   g_interrupted = 1;
   for (int i = 0; i < kMaxJobs; ++i)
@@ -54,8 +56,10 @@ struct Run {
   double seconds = 0;
 };
 
+// "<variant>/seed-<k>".
 std::string Label(const Run& r) { return r.variant + "/seed-" + std::to_string(r.seed); }
 
+// One progress line: share done, steps, steps per second, time left, latest return.
 std::string Progress(const Run& r) {
   char buf[256];
   const double frac = r.total > 0 ? static_cast<double>(r.steps) / r.total : 0.0;
@@ -67,6 +71,8 @@ std::string Progress(const Run& r) {
   return buf;
 }
 
+// Starts `infobot train RUN_DIR` for the run: its stdout (progress lines) on a pipe, its stderr
+// appended to the run's log.txt.
 void Spawn(Run& r, const LaunchOptions& o, bool resume) {
   int fds[2];
   if (pipe(fds) != 0) throw RuntimeError(std::string("cannot create a pipe: ") + std::strerror(errno));
@@ -117,6 +123,7 @@ bool Drain(Run& r) {
   }
 }
 
+// Takes the complete lines out of the buffer; a progress line ("P steps total sps return") updates the run.
 void ParseLines(Run& r) {
   size_t nl;
   while ((nl = r.buffer.find('\n')) != std::string::npos) {
@@ -134,6 +141,7 @@ void ParseLines(Run& r) {
   }
 }
 
+// The last line of a file, trailing newlines ignored ("" when it cannot be read).
 std::string LastLine(const std::string& path) {
   std::string text;
   try {
@@ -146,11 +154,8 @@ std::string LastLine(const std::string& path) {
   return nl == std::string::npos ? text : text.substr(nl + 1);
 }
 
-}  // namespace
-
-int LaunchExperiment(const std::string& file, const LaunchOptions& o, std::ostream& out) {
-  const Plan plan = LoadPlanFile(file, o.plan);
-  const fs::path root = fs::path(o.out.empty() ? plan.variants.front().output : o.out) / plan.name;
+// One run per variant and seed, in runs/<experiment>/<variant>/seed-<k>/, with its config.
+std::vector<Run> ExpandRuns(const Plan& plan, const fs::path& root, const LaunchOptions& o) {
   std::vector<Run> runs;
   for (const Experiment& e : plan.variants)
     for (uint64_t seed : e.seeds) {
@@ -162,11 +167,14 @@ int LaunchExperiment(const std::string& file, const LaunchOptions& o, std::ostre
       if (!o.out.empty()) r.config["output"] = o.out;
       runs.push_back(std::move(r));
     }
-  if (o.resume && o.force) throw ConfigError("--resume", "--resume and --force contradict each other; choose one");
+  return runs;
+}
 
-  // Folders: decide everything before touching anything.
+// Refuses, before anything is touched, existing run folders without --resume or --force, and under
+// --resume a config.json that differs from the experiment as it is now.
+void CheckRunFolders(const std::vector<Run>& runs, const LaunchOptions& o) {
   std::vector<std::string> existing;
-  for (Run& r : runs) {
+  for (const Run& r : runs) {
     if (!fs::exists(r.dir)) continue;
     if (o.force) continue;
     if (!o.resume) {
@@ -187,6 +195,11 @@ int LaunchExperiment(const std::string& file, const LaunchOptions& o, std::ostre
     throw ConfigError("--out", std::to_string(existing.size()) + " run folder(s) already exist (" + existing.front() +
                                    (existing.size() > 1 ? ", ..." : "") +
                                    "); pass --resume to continue them or --force to start them over");
+}
+
+// Creates the run folders (emptied first under --force) with their config.json; under --resume a
+// run whose summary.json says complete is marked skipped.
+void PrepareRunFolders(std::vector<Run>& runs, const LaunchOptions& o) {
   for (Run& r : runs) {
     std::error_code ec;
     if (o.force) fs::remove_all(r.dir, ec);
@@ -200,14 +213,107 @@ int LaunchExperiment(const std::string& file, const LaunchOptions& o, std::ostre
       if (s.value("status", "") == "complete") r.status = "skipped";
     }
   }
+}
 
-  int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  jobs = std::min(jobs, kMaxJobs);
-  const bool tty = isatty(2);
-  out << "experiment " << plan.name << ": " << runs.size() << " run(s) (" << plan.variants.size() << " variant(s)) in "
-      << root.string() << ", " << jobs << " at a time\n";
-  out.flush();
+// Jobs at a time: --jobs, else the number of cores; at most kMaxJobs.
+int JobCount(const LaunchOptions& o) {
+  const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::min(jobs, kMaxJobs);
+}
 
+// The child table's slot holding `pid` (0: a free slot); -1 when none does.
+int SlotOf(pid_t pid) {
+  for (int i = 0; i < kMaxJobs; ++i)
+    if (g_children[i] == pid) return i;
+  return -1;
+}
+
+// The running jobs' progress lines on stderr: redrawn in place on a terminal, every 10 s otherwise.
+class LiveLines {
+ public:
+  // Erases the lines drawn last time (terminal only).
+  void Clear() {
+    if (!tty_ || drawn_ == 0) return;
+    std::cerr << "\033[" << drawn_ << "A";
+    for (int k = 0; k < drawn_; ++k) std::cerr << "\r\033[K\n";
+    std::cerr << "\033[" << drawn_ << "A";
+    drawn_ = 0;
+  }
+
+  // Shows one line per running job (on a terminal in place of the last ones) and flushes stderr.
+  void Show(const std::vector<Run>& runs) {
+    std::vector<const Run*> live;
+    for (const Run& r : runs)
+      if (r.status == "running") live.push_back(&r);
+    if (tty_) {
+      Clear();
+      for (const Run* r : live) std::cerr << Progress(*r) << "\n";
+      drawn_ = static_cast<int>(live.size());
+    } else if (std::chrono::duration<double>(Clock::now() - last_plain_).count() > 10) {
+      for (const Run* r : live) std::cerr << Progress(*r) << "\n";
+      last_plain_ = Clock::now();
+    }
+    std::cerr.flush();
+  }
+
+ private:
+  const bool tty_ = isatty(2);
+  int drawn_ = 0;
+  Clock::time_point last_plain_ = Clock::now();
+};
+
+// Starts the next runs (skipping complete ones) while fewer than `jobs` run and no signal came.
+void StartJobs(std::vector<Run>& runs, size_t& next, int& running, int jobs, const LaunchOptions& o) {
+  while (!g_interrupted && running < jobs && next < runs.size()) {
+    Run& r = runs[next++];
+    if (r.status == "skipped") continue;
+    Spawn(r, o, o.resume);
+    g_children[SlotOf(0)] = r.pid;
+    ++running;
+  }
+}
+
+// Collects a job whose output ended: its exit status becomes its status, printed with its last
+// progress (and, when it failed, the last line of its log).
+void ReapJob(Run& r, LiveLines& lines) {
+  close(r.fd);
+  r.fd = -1;
+  int st = 0;
+  waitpid(r.pid, &st, 0);
+  g_children[SlotOf(r.pid)] = 0;
+  r.seconds = std::chrono::duration<double>(Clock::now() - r.started).count();
+  const int code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  r.status = code == 0 ? "complete" : (code == 130 ? "interrupted" : "failed");
+  lines.Clear();
+  std::cerr << Progress(r) << "  " << r.status << "\n";
+  if (r.status == "failed") {
+    const std::string why = LastLine((fs::path(r.dir) / "log.txt").string());
+    std::cerr << "  " << Label(r) << " failed (exit " << code << "): " << why << "\n";
+  }
+}
+
+// Waits up to 250 ms for the running jobs' output, reads their progress, and reaps those that ended.
+void PollJobs(std::vector<Run>& runs, int& running, LiveLines& lines) {
+  std::vector<pollfd> fds;
+  std::vector<Run*> who;
+  for (Run& r : runs)
+    if (r.status == "running" && r.fd >= 0) {
+      fds.push_back({r.fd, POLLIN, 0});
+      who.push_back(&r);
+    }
+  poll(fds.data(), fds.size(), 250);
+  for (Run* r : who) {
+    const bool eof = Drain(*r);
+    ParseLines(*r);
+    if (!eof) continue;
+    ReapJob(*r, lines);
+    --running;
+  }
+}
+
+// Runs the jobs `jobs` at a time with live progress until all have ended, or, after SIGINT or
+// SIGTERM (passed on to every job), until the running ones have; restores the signal handlers.
+void SuperviseRuns(std::vector<Run>& runs, const LaunchOptions& o, int jobs) {
   for (int i = 0; i < kMaxJobs; ++i) g_children[i] = 0;
   g_interrupted = 0;
   struct sigaction sa = {}, old_int = {}, old_term = {};
@@ -217,124 +323,107 @@ int LaunchExperiment(const std::string& file, const LaunchOptions& o, std::ostre
   sigaction(SIGTERM, &sa, &old_term);
 
   size_t next = 0;
-  int running = 0, drawn = 0;
-  auto last_plain = Clock::now();
-  auto clear_block = [&] {  // erase the live lines drawn last time (terminal only)
-    if (!tty || drawn == 0) return;
-    std::cerr << "\033[" << drawn << "A";
-    for (int k = 0; k < drawn; ++k) std::cerr << "\r\033[K\n";
-    std::cerr << "\033[" << drawn << "A";
-    drawn = 0;
-  };
-  auto slot_of = [&](pid_t pid) {
-    for (int i = 0; i < kMaxJobs; ++i)
-      if (g_children[i] == pid) return i;
-    return -1;
-  };
+  int running = 0;
+  LiveLines lines;
   for (;;) {
-    while (!g_interrupted && running < jobs && next < runs.size()) {
-      Run& r = runs[next++];
-      if (r.status == "skipped") continue;
-      Spawn(r, o, o.resume);
-      g_children[slot_of(0)] = r.pid;
-      ++running;
-    }
+    StartJobs(runs, next, running, jobs, o);
     if (running == 0 && (next >= runs.size() || g_interrupted)) break;
-    std::vector<pollfd> fds;
-    std::vector<Run*> who;
-    for (Run& r : runs)
-      if (r.status == "running" && r.fd >= 0) {
-        fds.push_back({r.fd, POLLIN, 0});
-        who.push_back(&r);
-      }
-    poll(fds.data(), fds.size(), 250);
-    for (Run* r : who) {
-      const bool eof = Drain(*r);
-      ParseLines(*r);
-      if (!eof) continue;
-      close(r->fd);
-      r->fd = -1;
-      int st = 0;
-      waitpid(r->pid, &st, 0);
-      g_children[slot_of(r->pid)] = 0;
-      --running;
-      r->seconds = std::chrono::duration<double>(Clock::now() - r->started).count();
-      const int code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-      r->status = code == 0 ? "complete" : (code == 130 ? "interrupted" : "failed");
-      clear_block();
-      std::cerr << Progress(*r) << "  " << r->status << "\n";
-      if (r->status == "failed") {
-        const std::string why = LastLine((fs::path(r->dir) / "log.txt").string());
-        std::cerr << "  " << Label(*r) << " failed (exit " << code << "): " << why << "\n";
-      }
-    }
-    // Live lines: redrawn in place on a terminal, every 10 s otherwise.
-    std::vector<const Run*> live;
-    for (const Run& r : runs)
-      if (r.status == "running") live.push_back(&r);
-    if (tty) {
-      clear_block();
-      for (const Run* r : live) std::cerr << Progress(*r) << "\n";
-      drawn = static_cast<int>(live.size());
-    } else if (std::chrono::duration<double>(Clock::now() - last_plain).count() > 10) {
-      for (const Run* r : live) std::cerr << Progress(*r) << "\n";
-      last_plain = Clock::now();
-    }
-    std::cerr.flush();
+    PollJobs(runs, running, lines);
+    lines.Show(runs);
   }
-  clear_block();
+  lines.Clear();
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
+}
 
-  // Summary table.
+// How the runs ended, as counted by the summary table (pending counts as interrupted).
+struct Tally {
+  int failed = 0, interrupted = 0, complete = 0;
+};
+
+// The summary table's metrics column from a summary.json: its final "eval/..." values (lengths
+// left out); sets *ret to its final return when it has one.
+std::string FinalMetrics(const Json& s, double* ret) {
+  std::string metrics;
+  if (s.is_object() && s.contains("final")) {
+    for (auto it = s["final"].begin(); it != s["final"].end(); ++it) {
+      if (it.key() == "return") *ret = it.value().get<double>();
+      if (it.key().rfind("eval/", 0) == 0 && it.key().find("/length") == std::string::npos) {
+        char b[96];
+        std::snprintf(b, sizeof(b), "%s%s %.4g", metrics.empty() ? "" : ", ", it.key().c_str(),
+                      it.value().get<double>());
+        metrics += b;
+      }
+    }
+  }
+  return metrics;
+}
+
+// Prints the summary table (one line per run: status, env steps, return, final metrics) and
+// returns how many runs failed, were interrupted and are complete.
+Tally PrintSummaryTable(const std::vector<Run>& runs, std::ostream& out) {
   out << "\n" << std::left;
   char line[512];
-  std::snprintf(line, sizeof(line), "%-28s %-12s %12s %12s  %s\n", "run", "status", "env steps", "return", "final metrics");
+  std::snprintf(line, sizeof(line), "%-28s %-12s %12s %12s  %s\n", "run", "status", "env steps", "return",
+                "final metrics");
   out << line;
-  int failed = 0, interrupted = 0, complete = 0;
+  Tally t;
   for (const Run& r : runs) {
     Json s;
     const std::string summary = (fs::path(r.dir) / "summary.json").string();
     if (fs::exists(summary)) s = ParseJson(ReadFile(summary), summary);
     const std::string status = r.status == "skipped" ? "complete" : r.status;
-    failed += status == "failed";
-    interrupted += status == "interrupted" || status == "pending";
-    complete += status == "complete";
-    std::string metrics;
+    t.failed += status == "failed";
+    t.interrupted += status == "interrupted" || status == "pending";
+    t.complete += status == "complete";
     double ret = std::nan("");
-    if (s.is_object() && s.contains("final")) {
-      for (auto it = s["final"].begin(); it != s["final"].end(); ++it) {
-        if (it.key() == "return") ret = it.value().get<double>();
-        if (it.key().rfind("eval/", 0) == 0 && it.key().find("/length") == std::string::npos) {
-          char b[96];
-          std::snprintf(b, sizeof(b), "%s%s %.4g", metrics.empty() ? "" : ", ", it.key().c_str(), it.value().get<double>());
-          metrics += b;
-        }
-      }
-    }
+    const std::string metrics = FinalMetrics(s, &ret);
     std::snprintf(line, sizeof(line), "%-28s %-12s %12lld %12s  %s\n", Label(r).c_str(), status.c_str(),
                   static_cast<long long>(s.is_object() ? s.value("env_steps", int64_t{0}) : 0),
                   std::isnan(ret) ? "-" : std::to_string(ret).c_str(), metrics.c_str());
     out << line;
   }
-  if (complete > 0) {
-    const ReportResult rep = WriteReport(root.string());
-    out << "\n" << rep.markdown << "\nwrote " << rep.markdown_path << " and " << rep.csv_path << "\n";
-    out.flush();
-    if (!o.plot_script.empty() && fs::exists(o.plot_script)) {
-      const std::string cmd = "/usr/bin/python3 '" + o.plot_script + "' '" + root.string() + "' >/dev/null 2>&1";
-      if (std::system(cmd.c_str()) == 0)
-        out << "plots in " << (root / "plots").string() << "\n";
-      else
-        out << "plots skipped (scripts/plot needs Debian's python3-matplotlib: scripts/setup installs it)\n";
-    }
+  return t;
+}
+
+// Writes and prints the experiment's report, then draws its plots when the plot script is there.
+void ReportAndPlot(const fs::path& root, const LaunchOptions& o, std::ostream& out) {
+  const ReportResult rep = WriteReport(root.string());
+  out << "\n" << rep.markdown << "\nwrote " << rep.markdown_path << " and " << rep.csv_path << "\n";
+  out.flush();
+  if (!o.plot_script.empty() && fs::exists(o.plot_script)) {
+    const std::string cmd = "/usr/bin/python3 '" + o.plot_script + "' '" + root.string() + "' >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) == 0)
+      out << "plots in " << (root / "plots").string() << "\n";
+    else
+      out << "plots skipped (scripts/plot needs Debian's python3-matplotlib: scripts/setup installs it)\n";
   }
-  if (g_interrupted || interrupted > 0) {
-    out << "\ninterrupted: " << interrupted << " run(s) did not finish; continue with: infobot run " << file
+}
+
+}  // namespace
+
+int LaunchExperiment(const std::string& file, const LaunchOptions& o, std::ostream& out) {
+  const Plan plan = LoadPlanFile(file, o.plan);
+  const fs::path root = fs::path(o.out.empty() ? plan.variants.front().output : o.out) / plan.name;
+  std::vector<Run> runs = ExpandRuns(plan, root, o);
+  if (o.resume && o.force) throw ConfigError("--resume", "--resume and --force contradict each other; choose one");
+  CheckRunFolders(runs, o);  // decide everything before touching anything
+  PrepareRunFolders(runs, o);
+
+  const int jobs = JobCount(o);
+  out << "experiment " << plan.name << ": " << runs.size() << " run(s) (" << plan.variants.size() << " variant(s)) in "
+      << root.string() << ", " << jobs << " at a time\n";
+  out.flush();
+  SuperviseRuns(runs, o, jobs);
+
+  const Tally t = PrintSummaryTable(runs, out);
+  if (t.complete > 0) ReportAndPlot(root, o, out);
+  if (g_interrupted || t.interrupted > 0) {
+    out << "\ninterrupted: " << t.interrupted << " run(s) did not finish; continue with: infobot run " << file
         << " --resume (each continues from its last checkpoint, or starts over if it had none)\n";
     return 130;
   }
-  return failed > 0 ? 1 : 0;
+  return t.failed > 0 ? 1 : 0;
 }
 
 }  // namespace infobot::runner

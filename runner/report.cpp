@@ -46,120 +46,137 @@ bool Headline(const std::string& m) {
   return true;
 }
 
-}  // namespace
+// A published figure an experiment's config declares for one of its metrics.
+struct Reference {
+  std::string metric;
+  double value = 0;
+  std::string source;
+};
 
-ReportResult WriteReport(const std::string& dir) {
-  if (!fs::is_directory(dir)) throw RuntimeError("no experiment folder at " + dir);
-  // variant -> metric -> values; metric order as first seen.
-  std::map<std::string, std::map<std::string, std::vector<double>>> values;
-  std::map<std::string, std::vector<std::pair<std::string, std::pair<double, std::string>>>> refs;
-  std::vector<std::string> variants, metric_order;
-  ReportResult out;
-  int runs = 0;
-  std::map<std::string, int> complete;  // complete runs per variant
-  std::vector<fs::path> variant_dirs;
-  for (const auto& v : fs::directory_iterator(dir))
-    if (v.is_directory()) variant_dirs.push_back(v.path());
-  std::sort(variant_dirs.begin(), variant_dirs.end());
-  for (const auto& vdir : variant_dirs) {
-    std::vector<fs::path> seeds;
-    for (const auto& s : fs::directory_iterator(vdir))
-      if (s.is_directory() && s.path().filename().string().rfind("seed-", 0) == 0) seeds.push_back(s.path());
-    std::sort(seeds.begin(), seeds.end());
+// What the report reads from an experiment folder's runs.
+struct RunTable {
+  std::map<std::string, std::map<std::string, std::vector<double>>> values;  // variant -> metric -> final values
+  std::map<std::string, std::vector<Reference>> refs;  // variant -> its first complete run's references
+  std::vector<std::string> variants, metric_order;     // as first seen
+  std::map<std::string, int> complete;                 // complete runs per variant
+  int runs = 0;                                        // runs with a summary.json
+};
+
+// The sorted subfolders of `dir` whose names start with `prefix`.
+std::vector<fs::path> SortedSubfolders(const fs::path& dir, const std::string& prefix) {
+  std::vector<fs::path> dirs;
+  for (const auto& d : fs::directory_iterator(dir))
+    if (d.is_directory() && d.path().filename().string().rfind(prefix, 0) == 0) dirs.push_back(d.path());
+  std::sort(dirs.begin(), dirs.end());
+  return dirs;
+}
+
+// Adds one run folder's final values (and, for its variant's first complete run with a
+// config.json, the references declared there) to the table; a run that is not complete goes to
+// `incomplete` with the reason.
+void ReadRun(const fs::path& sdir, const std::string& variant, RunTable& t, std::vector<std::string>& incomplete) {
+  const fs::path summary = sdir / "summary.json";
+  if (!fs::exists(summary)) {
+    incomplete.push_back(sdir.string() + " (no summary.json)");
+    return;
+  }
+  ++t.runs;
+  const Json s = ParseJson(ReadFile(summary.string()), summary.string());
+  if (s.value("status", "") != "complete") {
+    incomplete.push_back(sdir.string() + " (" + s.value("status", "?") + ")");
+    return;
+  }
+  if (std::find(t.variants.begin(), t.variants.end(), variant) == t.variants.end()) t.variants.push_back(variant);
+  ++t.complete[variant];
+  for (auto it = s["final"].begin(); it != s["final"].end(); ++it) {
+    if (!it.value().is_number()) continue;
+    if (std::find(t.metric_order.begin(), t.metric_order.end(), it.key()) == t.metric_order.end())
+      t.metric_order.push_back(it.key());
+    t.values[variant][it.key()].push_back(it.value().get<double>());
+  }
+  if (!t.refs.count(variant) && fs::exists(sdir / "config.json")) {
+    const Json c = ParseJson(ReadFile((sdir / "config.json").string()), (sdir / "config.json").string());
+    auto& list = t.refs[variant];
+    if (c.contains("reference"))
+      for (const auto& r : c["reference"])
+        list.push_back({r["metric"].get<std::string>(), r["value"].get<double>(), r["source"].get<std::string>()});
+  }
+}
+
+// Reads every <variant>/seed-<k>/ folder of the experiment, variants and seeds in name order.
+RunTable ReadRuns(const std::string& dir, std::vector<std::string>& incomplete) {
+  RunTable t;
+  for (const auto& vdir : SortedSubfolders(dir, "")) {
     const std::string variant = vdir.filename().string();
-    for (const auto& sdir : seeds) {
-      const fs::path summary = sdir / "summary.json";
-      if (!fs::exists(summary)) {
-        out.incomplete.push_back(sdir.string() + " (no summary.json)");
-        continue;
-      }
-      ++runs;
-      const Json s = ParseJson(ReadFile(summary.string()), summary.string());
-      if (s.value("status", "") != "complete") {
-        out.incomplete.push_back(sdir.string() + " (" + s.value("status", "?") + ")");
-        continue;
-      }
-      if (std::find(variants.begin(), variants.end(), variant) == variants.end()) variants.push_back(variant);
-      ++complete[variant];
-      for (auto it = s["final"].begin(); it != s["final"].end(); ++it) {
-        if (!it.value().is_number()) continue;
-        if (std::find(metric_order.begin(), metric_order.end(), it.key()) == metric_order.end())
-          metric_order.push_back(it.key());
-        values[variant][it.key()].push_back(it.value().get<double>());
-      }
-      if (!refs.count(variant) && fs::exists(sdir / "config.json")) {
-        const Json c = ParseJson(ReadFile((sdir / "config.json").string()), (sdir / "config.json").string());
-        auto& list = refs[variant];
-        if (c.contains("reference"))
-          for (const auto& r : c["reference"]) list.push_back({r["metric"], {r["value"].get<double>(), r["source"]}});
-      }
-    }
+    for (const auto& sdir : SortedSubfolders(vdir, "seed-")) ReadRun(sdir, variant, t, incomplete);
   }
-  if (runs == 0 && out.incomplete.empty()) throw RuntimeError(dir + " holds no runs (<variant>/seed-<k>/summary.json)");
+  return t;
+}
 
+// n, mean, sample standard deviation and the t-interval of one variant's final values of one
+// metric, with the published figure where the variant declares one.
+MetricStats ComputeStats(const std::string& v, const std::string& m, const std::vector<double>& xs,
+                         const std::vector<Reference>& refs) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::string csv = "variant,metric,n,mean,std,ci95_low,ci95_high,reference,source\n";
-  for (const auto& v : variants) {
-    for (const auto& m : metric_order) {
-      auto it = values[v].find(m);
-      if (it == values[v].end()) continue;
-      const auto& xs = it->second;
-      MetricStats st;
-      st.variant = v;
-      st.metric = m;
-      st.n = static_cast<int>(xs.size());
-      for (double x : xs) st.mean += x;
-      st.mean /= st.n;
-      double ss = 0;
-      for (double x : xs) ss += (x - st.mean) * (x - st.mean);
-      st.std = st.n > 1 ? std::sqrt(ss / (st.n - 1)) : 0.0;
-      st.ci_low = st.ci_high = nan;
-      if (st.n > 1) {
-        const double h = StudentT95(st.n - 1) * st.std / std::sqrt(static_cast<double>(st.n));
-        st.ci_low = st.mean - h;
-        st.ci_high = st.mean + h;
-      }
-      for (const auto& r : refs[v])
-        if (r.first == m) {
-          st.has_reference = true;
-          st.reference = r.second.first;
-          st.source = r.second.second;
-        }
-      std::string src = st.source;
-      std::replace(src.begin(), src.end(), ',', ';');
-      csv += v + "," + m + "," + std::to_string(st.n) + "," + Num(st.mean) + "," + Num(st.std) + "," + Num(st.ci_low) +
-             "," + Num(st.ci_high) + "," + (st.has_reference ? Num(st.reference) : "") + "," + src + "\n";
-      out.stats.push_back(st);
-    }
+  MetricStats st;
+  st.variant = v;
+  st.metric = m;
+  st.n = static_cast<int>(xs.size());
+  for (double x : xs) st.mean += x;
+  st.mean /= st.n;
+  double ss = 0;
+  for (double x : xs) ss += (x - st.mean) * (x - st.mean);
+  st.std = st.n > 1 ? std::sqrt(ss / (st.n - 1)) : 0.0;
+  st.ci_low = st.ci_high = nan;
+  if (st.n > 1) {
+    const double h = StudentT95(st.n - 1) * st.std / std::sqrt(static_cast<double>(st.n));
+    st.ci_low = st.mean - h;
+    st.ci_high = st.mean + h;
   }
+  for (const auto& r : refs)
+    if (r.metric == m) {
+      st.has_reference = true;
+      st.reference = r.value;
+      st.source = r.source;
+    }
+  return st;
+}
 
-  const std::string name = fs::path(dir).filename().string();
-  std::string md = "# " + name + "\n\n";
+// One line of report.csv (commas in the source become semicolons).
+std::string CsvLine(const MetricStats& st) {
+  std::string src = st.source;
+  std::replace(src.begin(), src.end(), ',', ';');
+  return st.variant + "," + st.metric + "," + std::to_string(st.n) + "," + Num(st.mean) + "," + Num(st.std) + "," +
+         Num(st.ci_low) + "," + Num(st.ci_high) + "," + (st.has_reference ? Num(st.reference) : "") + "," + src + "\n";
+}
+
+// The statistics of `variant` and `metric`; nullptr when that variant has no such metric.
+const MetricStats* FindStats(const std::vector<MetricStats>& stats, const std::string& v, const std::string& m) {
+  for (const auto& s : stats)
+    if (s.variant == v && s.metric == m) return &s;
+  return nullptr;
+}
+
+// The Markdown table: one row per headline metric (evaluation results first), one column per
+// variant, each cell "mean ± std [95 % CI]" and the paper's figure where declared.
+std::string MarkdownTable(RunTable& t, const std::vector<MetricStats>& stats) {
   std::vector<std::string> head;
-  for (const auto& m : metric_order)
+  for (const auto& m : t.metric_order)
     if (Headline(m)) head.push_back(m);
-  auto find = [&](const std::string& v, const std::string& m) -> const MetricStats* {
-    for (const auto& s : out.stats)
-      if (s.variant == v && s.metric == m) return &s;
-    return nullptr;
-  };
-  md += "Final values over seeds: mean ± standard deviation [95 % confidence interval of the mean] (n runs).";
-  md += " Where the experiment declares a published figure it follows as *paper*.\n\n";
-  // One row per headline metric (evaluation results first), one column per variant.
   std::stable_sort(head.begin(), head.end(), [](const std::string& x, const std::string& y) {
     return (x.rfind("eval/", 0) == 0) > (y.rfind("eval/", 0) == 0);
   });
-  md += "| metric |";
-  for (const auto& v : variants) md += " " + v + " |";
+  std::string md = "| metric |";
+  for (const auto& v : t.variants) md += " " + v + " |";
   md += "\n|---|";
-  for (size_t k = 0; k < variants.size(); ++k) md += "---|";
+  for (size_t k = 0; k < t.variants.size(); ++k) md += "---|";
   md += "\n| runs |";
-  for (const auto& v : variants) md += " " + std::to_string(complete[v]) + " |";  // metrics may differ by variant
+  for (const auto& v : t.variants) md += " " + std::to_string(t.complete[v]) + " |";  // metrics may differ by variant
   md += "\n";
   for (const auto& m : head) {
     md += "| " + m + " |";
-    for (const auto& v : variants) {
-      const MetricStats* s = find(v, m);
+    for (const auto& v : t.variants) {
+      const MetricStats* s = FindStats(stats, v, m);
       if (!s) {
         md += " |";
         continue;
@@ -171,6 +188,15 @@ ReportResult WriteReport(const std::string& dir) {
     }
     md += "\n";
   }
+  return md;
+}
+
+// The text of report.md: title, the table, the published figures, the runs left out.
+std::string Markdown(const std::string& name, RunTable& t, const ReportResult& out) {
+  std::string md = "# " + name + "\n\n";
+  md += "Final values over seeds: mean ± standard deviation [95 % confidence interval of the mean] (n runs).";
+  md += " Where the experiment declares a published figure it follows as *paper*.\n\n";
+  md += MarkdownTable(t, out.stats);
   bool any_ref = false;
   for (const auto& s : out.stats) any_ref = any_ref || s.has_reference;
   if (any_ref) {
@@ -183,10 +209,32 @@ ReportResult WriteReport(const std::string& dir) {
     for (const auto& r : out.incomplete) md += "- " + r + "\n";
   }
   md += "\nEvery metric: `report.csv`. Learning curves: `plots/` (scripts/plot).\n";
-  out.markdown = md;
+  return md;
+}
+
+}  // namespace
+
+ReportResult WriteReport(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw RuntimeError("no experiment folder at " + dir);
+  ReportResult out;
+  RunTable t = ReadRuns(dir, out.incomplete);
+  if (t.runs == 0 && out.incomplete.empty())
+    throw RuntimeError(dir + " holds no runs (<variant>/seed-<k>/summary.json)");
+
+  std::string csv = "variant,metric,n,mean,std,ci95_low,ci95_high,reference,source\n";
+  for (const auto& v : t.variants) {
+    for (const auto& m : t.metric_order) {
+      auto it = t.values[v].find(m);
+      if (it == t.values[v].end()) continue;
+      out.stats.push_back(ComputeStats(v, m, it->second, t.refs[v]));
+      csv += CsvLine(out.stats.back());
+    }
+  }
+
+  out.markdown = Markdown(fs::path(dir).filename().string(), t, out);
   out.markdown_path = (fs::path(dir) / "report.md").string();
   out.csv_path = (fs::path(dir) / "report.csv").string();
-  WriteFileAtomic(out.markdown_path, md);
+  WriteFileAtomic(out.markdown_path, out.markdown);
   WriteFileAtomic(out.csv_path, csv);
   return out;
 }
