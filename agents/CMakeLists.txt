@@ -1,8 +1,23 @@
-# LibTorch: the bottleneck layer, policy bodies, trainers. The precompiled header agents/pch.h is
-# built once here and reused by every other LibTorch target (REUSE_FROM).
-# The configuration structs and their JSON readers: no LibTorch (the experiment loader uses them).
-add_library(infobot_agent_options STATIC options.cpp)
+# agents/: the learning core. Four libraries:
+#   infobot_agent_options    the agent configuration and the algorithm registry (no LibTorch: the
+#                            experiment loader validates an agent block without a torch header)
+#   infobot_algorithm_specs  each algorithm's parameter table and registration (*_spec.cpp; no
+#                            LibTorch; linked whole, infobot_link_registries)
+#   infobot_agents           LibTorch: networks, kernels, the trainer base, checkpoints, bonuses,
+#                            evaluation. Its precompiled header agents/pch.h is built once here and
+#                            reused by every other LibTorch target (REUSE_FROM)
+#   infobot_algorithms       one file per algorithm, each registering its trainer (linked whole,
+#                            infobot_link_trainers)
+add_library(infobot_agent_options STATIC options.cpp algorithm.cpp)
 target_link_libraries(infobot_agent_options PUBLIC infobot_scenarios)
+
+infobot_registry_library(infobot_algorithm_specs
+  a2c_spec.cpp
+  ppo_spec.cpp
+  reinforce_spec.cpp
+  random_spec.cpp
+)
+target_link_libraries(infobot_algorithm_specs PUBLIC infobot_agent_options)
 
 add_library(infobot_agents STATIC
   bottleneck.cpp
@@ -11,14 +26,13 @@ add_library(infobot_agents STATIC
   fast_mlp.cpp
   fused_a2c.cpp
   env_tensors.cpp
+  agent.cpp
   trainer.cpp
   checkpoint.cpp
+  trainer_registry.cpp
   explore/visit_counts.cpp
   explore/count.cpp
   explore/infobot.cpp
-  a2c.cpp
-  ppo.cpp
-  reinforce.cpp
   threads.cpp
   goal_provider.cpp
   evaluate.cpp
@@ -35,3 +49,12 @@ set_source_files_properties(fast_mlp.cpp fused_a2c.cpp PROPERTIES SKIP_PRECOMPIL
 set_source_files_properties(fused_a2c.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
 find_library(INFOBOT_BLAS3 NAMES libblas.so.3 REQUIRED)
 target_link_libraries(infobot_agents PRIVATE Eigen3::Eigen ${INFOBOT_BLAS3})
+
+infobot_trainer_library(infobot_algorithms
+  a2c.cpp
+  ppo.cpp
+  reinforce.cpp
+  random.cpp
+)
+target_link_libraries(infobot_algorithms PUBLIC infobot_agents)
+target_precompile_headers(infobot_algorithms REUSE_FROM infobot_agents)

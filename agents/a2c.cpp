@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "agents/fast_mlp.h"
+#include "agents/trainer_registry.h"
 
 namespace infobot::agents {
 
@@ -24,7 +25,7 @@ A2C::A2C(scenarios::VectorEnv& env, Policy policy, const A2COptions& options)
 }
 
 bool A2C::Fusable() const {
-  return fast::Enabled() && policy_->options().body == "mlp" && !filter_ && !goal_provider_ && !differentiable_ &&
+  return policy_->kernels() && policy_->options().body == "mlp" && !filter_ && !goal_provider_ && !differentiable_ &&
          !predicts_goal() && signal_coef_ == 0;
 }
 
@@ -316,5 +317,10 @@ UpdateStats A2C::Update() {
     for (auto& kv : filter_->TakeNamedStats()) stats.filter_stats.push_back(std::move(kv));
   return Finish(stats);
 }
+
+INFOBOT_REGISTER_TRAINER(kA2CTrainer, "a2c", [](const AgentContext& c) -> std::unique_ptr<Agent> {
+  Policy policy = MakePolicy(c.env, c.config, c.seed);
+  return std::make_unique<A2C>(c.env, policy, A2COptions::From(c.config.options, c.seed));
+});
 
 }  // namespace infobot::agents

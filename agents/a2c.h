@@ -14,7 +14,7 @@ class A2C : public Trainer {
   std::string algorithm() const override { return "a2c"; }
   UpdateStats Update() override;
   // Whether the next Update takes the fused path (fused_a2c.h): the mlp body with the raw-kernel
-  // path enabled (fast::SetEnabled), and none of the goal filter, goal provider, differentiable
+  // path chosen (PolicyImpl::kernels, the run's agent.fast), and none of the goal filter, goal provider, differentiable
   // messages, goal prediction or positive signalling. Same algorithm and loss either way.
   bool Fusable() const;
 

@@ -40,9 +40,6 @@ Json Trainer::Metadata() const {
               {"bonus", bonus_ ? bonus_->name() : "none"}};
 }
 
-namespace {
-
-// The episode window as one float tensor: (return, length, metrics...) per episode.
 torch::Tensor PackEpisodes(const std::deque<EpisodeRecord>& log) {
   std::vector<float> flat;
   for (const auto& e : log) {
@@ -69,11 +66,9 @@ std::deque<EpisodeRecord> UnpackEpisodes(const torch::Tensor& t, size_t metrics)
   return log;
 }
 
-// Refuses a checkpoint whose metadata differs from this run's in a key that must match. Keys added
-// to the format later read as their "absent" value in older files.
-void CheckMetadata(const std::string& path, const Json& meta, const Json& want) {
-  const Json absent = {{"goal_predictor", false}, {"bonus", "none"}};
-  for (const char* key : {"format", "algorithm", "scenario", "num_envs", "network", "shape", "goal_predictor", "bonus"}) {
+void CheckMetadata(const std::string& path, const Json& meta, const Json& want, const std::vector<std::string>& keys,
+                   const Json& absent) {
+  for (const std::string& key : keys) {
     const Json& have = meta.contains(key) ? meta[key] : (absent.contains(key) ? absent[key] : Json());
     if (have != want[key])
       throw RuntimeError("checkpoint " + path + " does not match this run: its " + key + " is " +
@@ -82,7 +77,19 @@ void CheckMetadata(const std::string& path, const Json& meta, const Json& want) 
   }
 }
 
-}  // namespace
+void SaveArchiveAtomic(torch::serialize::OutputArchive& archive, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  try {
+    archive.save_to(tmp);
+  } catch (const c10::Error& e) {
+    std::remove(tmp.c_str());
+    throw RuntimeError("cannot write checkpoint " + path + " (is the folder writable and the disk not full?)");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw RuntimeError("cannot move the checkpoint into place at " + path);
+  }
+}
 
 void Trainer::SaveCheckpoint(const std::string& path) const {
   torch::serialize::OutputArchive archive;
@@ -108,23 +115,15 @@ void Trainer::SaveCheckpoint(const std::string& path) const {
     bonus_->Save(b);
     archive.write("bonus", b);
   }
-
-  const std::string tmp = path + ".tmp";
-  try {
-    archive.save_to(tmp);
-  } catch (const c10::Error& e) {
-    std::remove(tmp.c_str());
-    throw RuntimeError("cannot write checkpoint " + path + " (is the folder writable and the disk not full?)");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw RuntimeError("cannot move the checkpoint into place at " + path);
-  }
+  SaveArchiveAtomic(archive, path);
 }
 
 void Trainer::LoadCheckpoint(const std::string& path) {
   torch::serialize::InputArchive archive;
-  CheckMetadata(path, OpenCheckpoint(path, "checkpoint", &archive), Metadata());
+  // Keys added to the format later read as their "absent" value in older files.
+  CheckMetadata(path, OpenCheckpoint(path, "checkpoint", &archive), Metadata(),
+                {"format", "algorithm", "scenario", "num_envs", "network", "shape", "goal_predictor", "bonus"},
+                {{"goal_predictor", false}, {"bonus", "none"}});
   try {
     torch::serialize::InputArchive net, opt;
     archive.read("policy", net);

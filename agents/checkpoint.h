@@ -16,6 +16,9 @@
 
 #include <string>
 
+#include <deque>
+
+#include "agents/env_tensors.h"
 #include "agents/pch.h"
 #include "core/json_reader.h"
 
@@ -25,5 +28,17 @@ namespace infobot::agents {
 // "encoder checkpoint"). RuntimeError when the file is missing, unreadable or not an infobot
 // checkpoint.
 Json OpenCheckpoint(const std::string& path, const std::string& what, torch::serialize::InputArchive* archive);
+
+// The pieces every agent's checkpoint shares (trainer.h's and random.h's):
+// writes `archive` to `path` through a temporary file and a rename (RuntimeError on failure, the
+// temporary removed);
+void SaveArchiveAtomic(torch::serialize::OutputArchive& archive, const std::string& path);
+// refuses a checkpoint whose metadata differs from `want` in one of `keys` (a key missing from an
+// older file reads as its value in `absent`, else as missing);
+void CheckMetadata(const std::string& path, const Json& meta, const Json& want, const std::vector<std::string>& keys,
+                   const Json& absent = Json::object());
+// the episode window as one float tensor, (return, length, metrics...) per episode, and back.
+torch::Tensor PackEpisodes(const std::deque<EpisodeRecord>& window);
+std::deque<EpisodeRecord> UnpackEpisodes(const torch::Tensor& packed, size_t metrics);
 
 }  // namespace infobot::agents

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "agents/policy.h"
-#include "agents/trainer.h"
+#include "agents/goal_filter.h"
 #include "scenarios/scenario.h"
 
 namespace infobot::agents {

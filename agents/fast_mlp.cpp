@@ -12,11 +12,7 @@ namespace infobot::agents::fast {
 
 namespace {
 constexpr int kRowMajor = 101, kNoTrans = 111, kTrans = 112;
-bool g_enabled = true;
 }  // namespace
-
-void SetEnabled(bool on) { g_enabled = on; }
-bool Enabled() { return g_enabled; }
 
 void Linear(const float* x, int n, int in, int ldx, const float* w, const float* b, int out, float* y, int ldy) {
   for (int r = 0; r < n; ++r)

@@ -25,9 +25,5 @@ void Linear(const float* x, int n, int in, int ldx, const float* w, const float*
 // x[n, cols] <- tanh(x) in place, rows `ld` apart.
 void Tanh(float* x, int n, int cols, int ld);
 
-// On by default. Off, PolicyImpl::Infer runs forward() instead: for A/B measurements
-// (infobot_bench_train --no-fast) and for ruling this path out when a result looks wrong.
-void SetEnabled(bool on);
-bool Enabled();
 
 }  // namespace infobot::agents::fast

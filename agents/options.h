@@ -3,9 +3,9 @@
 // header, and the trainers (a2c.h, ppo.h, reinforce.h) read these structs.
 //
 // JSON (the "agent" object of an experiment file; every key optional, unknown keys are errors):
-//   {"algorithm": "a2c" | "ppo" | "reinforce" | "random",
+//   {"algorithm": "a2c",                                   a registered algorithm (algorithm.h)
 //    "network": {NetworkOptions},                          see NetworkOptions below
-//    "options": {CommonOptions keys + the algorithm's}, the defaults are each algorithm's usual ones
+//    "options": {...},                                     the algorithm's parameter table (its *_spec.cpp)
 //    "bonus":   {"type": "none" | "count" | "infobot", "beta": 0.01, "checkpoint": "path.pt"},
 //    "comm":    {"mode": "on" | "off" | "gate", "tau": 0.05}}
 #pragma once
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/json_reader.h"
+#include "scenarios/params.h"
 
 namespace infobot::agents {
 
@@ -55,6 +56,7 @@ struct A2COptions {
   int n_steps = 5;
   double rms_alpha = 0.99;
   double rms_eps = 1e-5;
+  static A2COptions From(const scenarios::Params& options, uint64_t seed);  // a2c_spec.cpp
 };
 
 // PPO (clipped, GAE, Adam; the MuJoCo defaults of the PPO paper / Stable-Baselines3).
@@ -71,6 +73,7 @@ struct PPOOptions {
   double clip = 0.2;
   double gae_lambda = 0.95;
   double adam_eps = 1e-5;
+  static PPOOptions From(const scenarios::Params& options, uint64_t seed);  // ppo_spec.cpp
 };
 
 // REINFORCE with the paper's update (complete episodes; Adam lr 1e-3).
@@ -81,6 +84,7 @@ struct ReinforceOptions {
     return c;
   }();
   bool value_baseline = true;
+  static ReinforceOptions From(const scenarios::Params& options, uint64_t seed);  // reinforce_spec.cpp
 };
 
 struct BonusOptions {
@@ -118,9 +122,9 @@ struct CommOptions {
 struct AgentConfig {
   std::string algorithm = "a2c";
   NetworkOptions network;
-  A2COptions a2c;
-  PPOOptions ppo;
-  ReinforceOptions reinforce;
+  // The algorithm's options, resolved against its parameter table (every key present; empty for
+  // an algorithm whose table is empty, as random's).
+  scenarios::Params options;
   BonusOptions bonus;
   CommOptions comm;
   // The raw-kernel paths for the mlp body (PolicyImpl::Infer, agents/fast_mlp.h; A2C's fused
@@ -130,7 +134,6 @@ struct AgentConfig {
   // trajectory on each.
   bool fast = true;
 
-  const CommonOptions& common() const;
   // The resolved block: every default filled in, only the chosen algorithm's options.
   Json ToJson() const;
   // `path` is the block's JSON pointer ("/agent"). The seed is not read here (the run's seed is).

@@ -101,7 +101,8 @@ Json NetworkShape::ToJson() const {
   return j;
 }
 
-PolicyImpl::PolicyImpl(const NetworkShape& shape, const NetworkOptions& options) : shape_(shape), options_(options) {
+PolicyImpl::PolicyImpl(const NetworkShape& shape, const NetworkOptions& options, bool kernels)
+    : shape_(shape), options_(options), kernels_(kernels) {
   int obs_flat = 1;
   for (int d : shape_.obs_shape) obs_flat *= d;
   if (options_.body == "mlp") {
@@ -265,7 +266,7 @@ torch::Tensor PolicyImpl::Value(const torch::Tensor& obs, const torch::Tensor& g
 PolicyOutput PolicyImpl::Infer(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
                                const torch::Tensor& eps, bool with_value) {
   torch::NoGradGuard no_grad;
-  if (options_.body != "mlp" || !fast::Enabled()) return forward(obs, goal, hidden, eps, with_value);
+  if (options_.body != "mlp" || !kernels_) return forward(obs, goal, hidden, eps, with_value);
   const auto x = obs.reshape({obs.size(0), -1}).to(torch::kFloat32).contiguous();
   const int n = static_cast<int>(x.size(0)), D = state_dim_, G = shape_.goal_dim;
   const float* h = x.data_ptr<float>();
@@ -366,7 +367,7 @@ bool PolicyImpl::FusedLayout(fused::Net* net) {
 
 torch::Tensor PolicyImpl::InferValue(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden) {
   torch::NoGradGuard no_grad;
-  if (options_.body != "mlp" || !fast::Enabled()) return Value(obs, goal, hidden);
+  if (options_.body != "mlp" || !kernels_) return Value(obs, goal, hidden);
   const auto x = obs.reshape({obs.size(0), -1}).to(torch::kFloat32).contiguous();
   const int n = static_cast<int>(x.size(0)), D = state_dim_, G = shape_.goal_dim;
   const float* h = x.data_ptr<float>();

@@ -43,7 +43,10 @@ struct PolicyOutput {
 
 class PolicyImpl : public torch::nn::Module {
  public:
-  PolicyImpl(const NetworkShape& shape, const NetworkOptions& options);
+  // `kernels` (the run's agent.fast): Infer runs the mlp body on the raw kernels (fast_mlp.h) and
+  // A2C takes its fused update (fused_a2c.h); false runs LibTorch throughout. Fixed at
+  // construction, never a process-wide setting.
+  PolicyImpl(const NetworkShape& shape, const NetworkOptions& options, bool kernels = true);
 
   // One step for N rows. `hidden`: [N, H] for the gru body (ignored otherwise). `eps`: [N, z_dim]
   // standard-normal noise for the bottleneck sample, or undefined for the mean (evaluation).
@@ -77,6 +80,7 @@ class PolicyImpl : public torch::nn::Module {
   bool has_bottleneck() const { return options_.bottleneck == "kl"; }
   int z_dim() const { return options_.z_dim; }
   const NetworkOptions& options() const { return options_; }
+  bool kernels() const { return kernels_; }
   const NetworkShape& shape() const { return shape_; }
   Bottleneck bottleneck() const { return bottleneck_; }
 
@@ -92,6 +96,7 @@ class PolicyImpl : public torch::nn::Module {
 
   NetworkShape shape_;
   NetworkOptions options_;
+  bool kernels_ = true;
   int state_dim_ = 0;
   torch::nn::Sequential cnn_{nullptr};
   torch::nn::Linear feature_{nullptr};

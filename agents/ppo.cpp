@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "agents/trainer_registry.h"
 #include "core/error.h"
 
 namespace infobot::agents {
@@ -165,5 +166,10 @@ UpdateStats PPO::Update() {
   stats.kl = kl_sum / steps;
   return Finish(stats);
 }
+
+INFOBOT_REGISTER_TRAINER(kPPOTrainer, "ppo", [](const AgentContext& c) -> std::unique_ptr<Agent> {
+  Policy policy = MakePolicy(c.env, c.config, c.seed);
+  return std::make_unique<PPO>(c.env, policy, PPOOptions::From(c.config.options, c.seed));
+});
 
 }  // namespace infobot::agents

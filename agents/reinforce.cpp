@@ -3,6 +3,8 @@
 
 #include <chrono>
 
+#include "agents/trainer_registry.h"
+
 namespace infobot::agents {
 
 namespace {
@@ -109,5 +111,10 @@ UpdateStats Reinforce::Update() {
   stats.kl = kl.item<double>();
   return Finish(stats);
 }
+
+INFOBOT_REGISTER_TRAINER(kReinforceTrainer, "reinforce", [](const AgentContext& c) -> std::unique_ptr<Agent> {
+  Policy policy = MakePolicy(c.env, c.config, c.seed);
+  return std::make_unique<Reinforce>(c.env, policy, ReinforceOptions::From(c.config.options, c.seed));
+});
 
 }  // namespace infobot::agents

@@ -240,20 +240,12 @@ UpdateStats Trainer::Finish(UpdateStats s) {
   s.update = ++updates_;
   s.env_steps = env_steps_;
   s.episodes = episodes_;
-  if (!episode_log_.empty()) {
-    const auto& names = env_.info().metric_names;
-    std::vector<double> m(names.size(), 0.0);
-    for (const auto& e : episode_log_) {
-      s.mean_return += e.ret;
-      s.mean_length += e.length;
-      for (size_t k = 0; k < names.size(); ++k) m[k] += e.metrics[k];
-    }
-    const double n = static_cast<double>(episode_log_.size());
-    s.mean_return /= n;
-    s.mean_length /= n;
-    for (size_t k = 0; k < names.size(); ++k) s.episode_metrics.emplace_back(names[k], m[k] / n);
-  }
+  AddWindowMeans(episode_log_, env_.info().metric_names, &s);
   return s;
+}
+
+EvalResult Trainer::Evaluate(const scenarios::ScenarioPtr& scenario, const EvalOptions& options) const {
+  return agents::Evaluate(policy_, scenario, options);
 }
 
 }  // namespace infobot::agents

@@ -16,58 +16,21 @@
 #include <vector>
 
 #include "agents/pch.h"
+#include "agents/agent.h"
 #include "agents/env_tensors.h"
 #include "agents/explore/bonus.h"
+#include "agents/goal_filter.h"
 #include "agents/goal_provider.h"
 #include "agents/policy.h"
 
 namespace infobot::agents {
 
-// What one update reports (every value a plain number, for the metrics files).
-struct UpdateStats {
-  int64_t update = 0;
-  int64_t env_steps = 0;
-  double policy_loss = 0, value_loss = 0, entropy = 0, kl = 0, bonus = 0;
-  double mean_return = 0, mean_length = 0;  // over the last episode_window episodes
-  std::vector<std::pair<std::string, double>> episode_metrics;  // window means, e.g. success
-  // Named statistics of the goal filter (comm_rate, message_kl) and of the communication losses
-  // (utterance_info: the positive-signalling estimate of I(utterance; state), nats; goal_prediction
-  // and goal_accuracy: the auxiliary head's cross-entropy and accuracy).
-  std::vector<std::pair<std::string, double>> filter_stats;
-  int64_t episodes = 0;                                          // finished so far
-  double seconds_env = 0, seconds_forward = 0, seconds_backward = 0;  // this update's split
-};
-
-// Transforms the goal channel before the policy sees it: the communication gate (comm/gate.h)
-// withholds received messages that would not change the listener's action. The filtered goal is
-// what the policy acts on and what the update trains on.
-class GoalFilter {
- public:
-  virtual ~GoalFilter() = default;
-  // goal: [N, G] -> [N, G]. `count` = false for calls that should not enter the statistics.
-  virtual torch::Tensor Apply(PolicyImpl& policy, const torch::Tensor& obs, const torch::Tensor& goal,
-                              const torch::Tensor& hidden, bool count = true) = 0;
-  // The statistics' names (fixed), and their values since the last call (then reset).
-  virtual std::vector<std::string> StatNames() const = 0;
-  virtual std::vector<double> TakeStats() = 0;
-  // TakeStats() paired with StatNames().
-  std::vector<std::pair<std::string, double>> TakeNamedStats() {
-    const auto names = StatNames();
-    const auto values = TakeStats();
-    std::vector<std::pair<std::string, double>> out;
-    for (size_t k = 0; k < names.size(); ++k) out.emplace_back(names[k], values[k]);
-    return out;
-  }
-};
-
-// Shared state and services of a trainer; the algorithm files derive from it.
-class Trainer {
+// The on-policy actor-critic learners' shared state and services (one policy with a V(s, g)
+// critic, one optimiser over a flat parameter buffer); a2c.cpp, ppo.cpp and reinforce.cpp derive
+// from it. Update() is one rollout and one update, the loop of the algorithm's file.
+class Trainer : public Agent {
  public:
   Trainer(scenarios::VectorEnv& env, Policy policy, const CommonOptions& common);
-  virtual ~Trainer() = default;
-  virtual std::string algorithm() const = 0;
-  // One rollout and one update (the loop of the algorithm's file).
-  virtual UpdateStats Update() = 0;
 
   void SetBonus(std::shared_ptr<Bonus> bonus) { bonus_ = std::move(bonus); }
   // A2C only (the other trainers reject a filter): see GoalFilter.
@@ -104,16 +67,17 @@ class Trainer {
   // `refresh_every` updates from the states seen (the policy must use StateGoalShape()).
   void SetGoalProvider(std::shared_ptr<ValueBufferGoal> provider, int refresh_every = 10);
   Policy policy() const { return policy_; }
-  int64_t env_steps() const { return env_steps_; }
-  int64_t updates() const { return updates_; }
+  int64_t env_steps() const override { return env_steps_; }
+  int64_t updates() const override { return updates_; }
   const std::deque<EpisodeRecord>& episodes() const { return episode_log_; }
 
   // Atomic (temporary file + rename). Holds the network, optimiser, generator, counters, the
   // environments' state and the bonus's, so a loaded checkpoint continues with the exact same next
   // update (agents/checkpoint.h lists the entries; defined in checkpoint.cpp).
-  void SaveCheckpoint(const std::string& path) const;
-  // A corrupt file, or one of another algorithm, network or scenario, is a RuntimeError that says so.
-  void LoadCheckpoint(const std::string& path);
+  void SaveCheckpoint(const std::string& path) const override;
+  void LoadCheckpoint(const std::string& path) override;
+  // agents::Evaluate on this trainer's policy.
+  EvalResult Evaluate(const scenarios::ScenarioPtr& scenario, const EvalOptions& options) const override;
 
  protected:
   // Every parameter of the policy is a view into one flat buffer, and every gradient a view into

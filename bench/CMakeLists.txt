@@ -2,17 +2,18 @@
 add_executable(infobot_bench_train train_bench.cpp)
 target_link_libraries(infobot_bench_train PRIVATE infobot_agents)
 target_precompile_headers(infobot_bench_train REUSE_FROM infobot_agents)
-infobot_link_scenarios(infobot_bench_train)
+infobot_link_registries(infobot_bench_train)
+infobot_link_trainers(infobot_bench_train)
 set_target_properties(infobot_bench_train PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The particle world: no LibTorch. Reuses the tests' counting operator new to show zero allocations.
 add_executable(infobot_bench_particles particles_bench.cpp ${PROJECT_SOURCE_DIR}/tests/alloc_counter.cpp)
 target_link_libraries(infobot_bench_particles PRIVATE infobot_scenarios infobot_flags box2d::box2d)
-infobot_link_scenarios(infobot_bench_particles)
+infobot_link_registries(infobot_bench_particles)
 set_target_properties(infobot_bench_particles PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The grids: no LibTorch, allocations counted like the particle bench.
 add_executable(infobot_bench_grid grid_bench.cpp ${PROJECT_SOURCE_DIR}/tests/alloc_counter.cpp)
 target_link_libraries(infobot_bench_grid PRIVATE infobot_scenarios infobot_flags)
-infobot_link_scenarios(infobot_bench_grid)
+infobot_link_registries(infobot_bench_grid)
 set_target_properties(infobot_bench_grid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

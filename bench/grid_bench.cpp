@@ -33,10 +33,10 @@ Row MeasureSteps(const scenarios::ScenarioPtr& s, int batch, double seconds) {
   scenarios::VectorEnv env(s, batch, 1);
   const auto& in = s->info();
   constexpr int kSets = 256;
-  const int n = in.agents[0].discrete_actions.nvec()[0];
+  const auto& space = in.agents[0].discrete_actions;  // one agent, one discrete component
   std::vector<int32_t> acts(static_cast<size_t>(kSets) * batch);
   Rng rng(3);
-  for (auto& a : acts) a = static_cast<int32_t>(rng.UniformInt(static_cast<uint32_t>(n)));
+  for (auto& a : acts) space.Sample(rng, &a);
   env.Reset();
   auto step = [&](int64_t k) {
     std::memcpy(env.discrete_actions(), acts.data() + (k % kSets) * batch, sizeof(int32_t) * batch);

@@ -45,10 +45,14 @@ Row Measure(const std::string& name, const Json& params, int batch, double secon
   Rng rng(3);
   for (int k = 0; k < kSets; ++k) {
     int32_t* d = disc.data() + k * dn;
+    float* c = cont.data() + k * cn;
     for (int i = 0; i < batch; ++i)
-      for (const auto& a : in.agents)
-        for (int32_t n : a.discrete_actions.nvec()) *d++ = static_cast<int32_t>(rng.UniformInt(static_cast<uint32_t>(n)));
-    for (size_t j = 0; j < cn; ++j) cont[k * cn + j] = static_cast<float>(rng.Uniform(-1.0, 1.0));
+      for (const auto& a : in.agents) {
+        a.discrete_actions.Sample(rng, d);
+        d += a.discrete_actions.size();
+        a.continuous_actions.Sample(rng, c);
+        c += a.continuous_actions.size();
+      }
   }
   env.Reset();
   auto step = [&](int k) {

@@ -21,8 +21,9 @@ using namespace infobot;
 
 int main(int argc, char** argv) {
   agents::PinThreads();
+  bool kernels = true;
   if (argc > 1 && std::string(argv[1]) == "--no-fast") {
-    agents::fast::SetEnabled(false);
+    kernels = false;
     --argc;
     ++argv;
   }
@@ -32,7 +33,7 @@ int main(int argc, char** argv) {
     auto s = scenarios::MakeScenario(name, argc > 3 ? Json::parse(argv[3]) : Json());
     scenarios::VectorEnv env(s, 16, 0);
     torch::manual_seed(0);
-    agents::Policy policy(agents::EnvTensors(env).shape(), agents::NetworkOptions{});
+    agents::Policy policy(agents::EnvTensors(env).shape(), agents::NetworkOptions{}, kernels);
     agents::A2COptions o;
     agents::A2C a2c(env, policy, o);
     for (int u = 0; u < 50; ++u) a2c.Update();  // warm-up

@@ -2,10 +2,13 @@
 #
 #   infobot_flags               interface target: warnings (-Werror on our code only), the source
 #                               root on the include path, the sanitizers when INFOBOT_SANITIZE is on
-#   infobot_scenario_library()  declares an environment folder's library: its scenarios register
-#                               from static initialisers, so every executable links it whole
-#   infobot_link_scenarios(T)   links every scenario library into executable T, whole-archive
-#   infobot_layering_check()    a CTest test that fails when a folder includes a higher layer
+#   infobot_registry_library()  a torch-free library whose objects register something from static
+#                               initialisers (scenarios, algorithm parameter tables): executables
+#                               link it whole, and nothing links it otherwise
+#   infobot_scenario_library()  an environment folder's library (a registry library)
+#   infobot_trainer_library()   the same for libraries that register trainers (LibTorch)
+#   infobot_link_registries(T)  links every registry library into executable T, whole-archive
+#   infobot_link_trainers(T)    links every trainer library into executable T, whole-archive
 
 add_library(infobot_flags INTERFACE)
 target_compile_options(infobot_flags INTERFACE -Wall -Wextra -Werror)
@@ -16,18 +19,34 @@ if(INFOBOT_SANITIZE)
   target_link_options(infobot_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
-# An environment folder's library (particles/, gridworld/, control/, atari/ ...). Adding a folder
-# is its own CMakeLists calling this; nothing above it is edited.
-set_property(GLOBAL PROPERTY INFOBOT_SCENARIO_LIBS "")
-function(infobot_scenario_library name)
+# Libraries with static registrations. Adding an environment folder (particles/, gridworld/,
+# control/, atari/ ...) is its own CMakeLists calling infobot_scenario_library; nothing above it is
+# edited. Whole-archive linking keeps the registration objects that nothing references by name; a
+# library linked whole must not also be linked plainly (CMake refuses the mix), so these libraries
+# are only ever linked through the two functions below. Call those after every folder has been
+# added (the top-level CMakeLists adds the folders first).
+set_property(GLOBAL PROPERTY INFOBOT_REGISTRY_LIBS "")
+set_property(GLOBAL PROPERTY INFOBOT_TRAINER_LIBS "")
+function(infobot_registry_library name)
   add_library(${name} STATIC ${ARGN})
-  set_property(GLOBAL APPEND PROPERTY INFOBOT_SCENARIO_LIBS ${name})
+  set_property(GLOBAL APPEND PROPERTY INFOBOT_REGISTRY_LIBS ${name})
+endfunction()
+function(infobot_scenario_library name)
+  infobot_registry_library(${name} ${ARGN})
+endfunction()
+function(infobot_trainer_library name)
+  add_library(${name} STATIC ${ARGN})
+  set_property(GLOBAL APPEND PROPERTY INFOBOT_TRAINER_LIBS ${name})
 endfunction()
 
-# Whole-archive linking keeps the registration objects that nothing references by name. Call it
-# after every environment folder has been added (the top-level CMakeLists adds them first).
-function(infobot_link_scenarios target)
-  get_property(libs GLOBAL PROPERTY INFOBOT_SCENARIO_LIBS)
+function(infobot_link_registries target)
+  get_property(libs GLOBAL PROPERTY INFOBOT_REGISTRY_LIBS)
+  foreach(lib ${libs})
+    target_link_libraries(${target} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${lib}>")
+  endforeach()
+endfunction()
+function(infobot_link_trainers target)
+  get_property(libs GLOBAL PROPERTY INFOBOT_TRAINER_LIBS)
   foreach(lib ${libs})
     target_link_libraries(${target} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${lib}>")
   endforeach()

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "agents/trainer.h"
+#include "agents/goal_filter.h"
 
 namespace infobot::comm {
 

@@ -1,6 +1,6 @@
 # Grid scenarios: the MiniGrid core and its levels, the MiniPacMan maze, the tmaze. No LibTorch.
 # Scenarios register themselves statically, so consumers link this library whole
-# (infobot_link_scenarios, cmake/InfobotTargets.cmake).
+# (infobot_link_registries, cmake/InfobotTargets.cmake).
 infobot_scenario_library(infobot_gridworld
   minigrid.cpp
   grid_env.cpp

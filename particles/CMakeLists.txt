@@ -1,5 +1,5 @@
 # The particle world (Box2D) and its scenarios. No LibTorch. Scenarios register themselves
-# statically, so consumers link this library whole (infobot_link_scenarios).
+# statically, so consumers link this library whole (infobot_link_registries).
 infobot_scenario_library(infobot_particles
   world.cpp
   common.cpp

@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "runner/catalogue.h"
 #include "runner/experiment.h"
 #include "runner/launcher.h"
 #include "runner/render_run.h"
@@ -38,20 +39,10 @@
 namespace {
 
 std::atomic<bool> g_stop{false};
+// SIGINT and SIGTERM under `infobot train`: the run stops after its current update, with a checkpoint.
 void OnStop(int) { g_stop = true; }
 
-void ListScenarios(bool names_only) {
-  const auto& reg = infobot::scenarios::Registry::Get();
-  for (const auto& name : reg.Names()) {
-    if (names_only) {
-      std::cout << name << "\n";
-      continue;
-    }
-    const auto* e = reg.Find(name);
-    std::cout << name << " — " << e->doc << "\n" << e->params.Format("    ") << "\n";
-  }
-}
-
+// The path of this binary (for the launcher's job processes); argv[0] when /proc/self/exe is unreadable.
 std::string SelfExe(const char* argv0) {
   char buf[PATH_MAX];
   const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
@@ -59,26 +50,59 @@ std::string SelfExe(const char* argv0) {
   return argv0;
 }
 
-}  // namespace
+// The subcommands and the variables CLI11 writes their options into. CLI11 keeps their addresses,
+// so an Args is built in place and never copied.
+struct Args {
+  CLI::App *list = nullptr, *validate = nullptr, *run = nullptr, *train = nullptr, *eval = nullptr, *render = nullptr,
+           *heatmap = nullptr, *report = nullptr;
+  bool names_only = false, markdown = false;
 
-int main(int argc, char** argv) {
-  CLI::App app{"infobot: information-bottleneck RL scenarios and experiments"};
-  app.require_subcommand(1);
-
-  auto* list = app.add_subcommand("list", "print every registered scenario with its parameter table");
-  bool names_only = false;
-  list->add_flag("--names", names_only, "print the names only");
-
-  auto* validate = app.add_subcommand("validate", "check an experiment file and print its resolved config");
   std::string validate_file;
   std::vector<std::string> validate_set;
-  validate->add_option("FILE", validate_file, "experiment JSON file")->required();
-  validate->add_option("--set", validate_set, "override path=value (e.g. agent.options.lr=0.001), repeatable");
 
-  auto* run = app.add_subcommand("run", "run an experiment: every variant x seed, in parallel, then the report");
   std::string run_file;
   infobot::runner::LaunchOptions lo;
-  run->add_option("FILE", run_file, "experiment JSON file")->required();
+
+  std::string train_dir;
+  bool train_resume = false;
+
+  std::string eval_ckpt, eval_scenario;
+  std::vector<std::string> eval_params;
+  int eval_episodes = 100;
+  bool eval_stochastic = false;
+
+  std::string render_target, render_ckpt;
+  std::vector<std::string> render_params;
+  infobot::runner::RenderOptions ro;
+  bool no_png = false, render_greedy = false;
+  int64_t render_seed = 0;
+
+  std::string heat_ckpt, heat_scenario;
+  std::vector<std::string> heat_params;
+  int heat_episodes = 200;
+  bool heat_greedy = false;
+  infobot::runner::HeatmapOptions ho;
+
+  std::string report_dir;
+};
+
+// `infobot list` and `infobot validate`.
+void AddListAndValidate(CLI::App& app, Args& a) {
+  a.list = app.add_subcommand("list", "print every registered scenario and algorithm with its parameter table");
+  a.list->add_flag("--names", a.names_only, "print the scenario names only");
+  a.list->add_flag("--markdown", a.markdown, "print docs/scenarios.md (the tables as Markdown)");
+
+  a.validate = app.add_subcommand("validate", "check an experiment file and print its resolved config");
+  a.validate->add_option("FILE", a.validate_file, "experiment JSON file")->required();
+  a.validate->add_option("--set", a.validate_set, "override path=value (e.g. agent.options.lr=0.001), repeatable");
+}
+
+// `infobot run` and `infobot train`.
+void AddRunAndTrain(CLI::App& app, Args& a) {
+  auto* run = a.run =
+      app.add_subcommand("run", "run an experiment: every variant x seed, in parallel, then the report");
+  infobot::runner::LaunchOptions& lo = a.lo;
+  run->add_option("FILE", a.run_file, "experiment JSON file")->required();
   run->add_option("--variant", lo.plan.variants, "run only this variant (repeatable)");
   run->add_option("--seeds", lo.plan.seeds, "run seeds 0..N-1 instead of the file's seeds")
       ->check(CLI::Range(int64_t{1}, int64_t{1000}));
@@ -88,65 +112,184 @@ int main(int argc, char** argv) {
   run->add_option("--out", lo.out, "output folder (replaces the file's \"output\", default runs)");
   run->add_option("--set", lo.plan.set, "override path=value (e.g. budget.env_steps=50000), repeatable");
 
-  auto* train = app.add_subcommand("train", "run one prepared run folder (what `run` starts for each job)");
-  std::string train_dir;
-  bool train_resume = false;
-  train->add_option("RUN_DIR", train_dir, "runs/<experiment>/<variant>/seed-<k> holding config.json")->required();
-  train->add_flag("--resume", train_resume, "continue from checkpoints/latest.pt when it exists");
+  a.train = app.add_subcommand("train", "run one prepared run folder (what `run` starts for each job)");
+  a.train->add_option("RUN_DIR", a.train_dir, "runs/<experiment>/<variant>/seed-<k> holding config.json")->required();
+  a.train->add_flag("--resume", a.train_resume, "continue from checkpoints/latest.pt when it exists");
+}
 
-  auto* eval = app.add_subcommand("eval", "evaluate a checkpoint on its scenario or another");
-  std::string eval_ckpt, eval_scenario;
-  std::vector<std::string> eval_params;
-  int eval_episodes = 100;
-  bool eval_stochastic = false;
-  eval->add_option("CHECKPOINT", eval_ckpt, "runs/.../checkpoints/latest.pt")->required();
-  eval->add_option("--scenario", eval_scenario, "a scenario name or JSON file (default: the run's own scenario)");
-  eval->add_option("--param,-p", eval_params, "scenario parameter override name=value (repeatable)");
-  eval->add_option("--episodes", eval_episodes, "episodes")->check(CLI::Range(1, 1000000));
-  eval->add_flag("--stochastic", eval_stochastic, "sample actions (default: greedy, the bottleneck's mean)");
+// `infobot eval`.
+void AddEval(CLI::App& app, Args& a) {
+  auto* eval = a.eval = app.add_subcommand("eval", "evaluate a checkpoint on its scenario or another");
+  eval->add_option("CHECKPOINT", a.eval_ckpt, "runs/.../checkpoints/latest.pt")->required();
+  eval->add_option("--scenario", a.eval_scenario, "a scenario name or JSON file (default: the run's own scenario)");
+  eval->add_option("--param,-p", a.eval_params, "scenario parameter override name=value (repeatable)");
+  eval->add_option("--episodes", a.eval_episodes, "episodes")->check(CLI::Range(1, 1000000));
+  eval->add_flag("--stochastic", a.eval_stochastic, "sample actions (default: greedy, the bottleneck's mean)");
+}
 
-  auto* render = app.add_subcommand("render", "write PNG frames and an animated GIF of episodes (random or trained policy)");
-  std::string render_target, render_ckpt;
-  std::vector<std::string> render_params;
-  infobot::runner::RenderOptions ro;
-  bool no_png = false, render_greedy = false;
-  int64_t render_seed = 0;
-  render->add_option("TARGET", render_target,
+// `infobot render`.
+void AddRender(CLI::App& app, Args& a) {
+  auto* render = a.render =
+      app.add_subcommand("render", "write PNG frames and an animated GIF of episodes (random or trained policy)");
+  infobot::runner::RenderOptions& ro = a.ro;
+  render->add_option("TARGET", a.render_target,
                      "a scenario name (infobot list) or an experiment/scenario JSON file; with --checkpoint, "
                      "optional (default: the run's scenario)");
-  render->add_option("--checkpoint", render_ckpt, "play this trained policy (runs/.../checkpoints/latest.pt) instead "
-                                                  "of the random one");
-  render->add_flag("--greedy", render_greedy, "with --checkpoint: mode actions and the bottleneck's mean");
-  render->add_option("--param,-p", render_params, "scenario parameter override name=value (repeatable)");
+  render->add_option("--checkpoint", a.render_ckpt,
+                     "play this trained policy (runs/.../checkpoints/latest.pt) instead "
+                     "of the random one");
+  render->add_flag("--greedy", a.render_greedy, "with --checkpoint: mode actions and the bottleneck's mean");
+  render->add_option("--param,-p", a.render_params, "scenario parameter override name=value (repeatable)");
   render->add_option("--out", ro.out_dir, "output folder (default renders/<scenario>)");
-  render->add_option("--seed", render_seed, "seed (the episode instance 0 of a run with this seed starts with)")
+  render->add_option("--seed", a.render_seed, "seed (the episode instance 0 of a run with this seed starts with)")
       ->check(CLI::NonNegativeNumber);
   render->add_option("--episodes", ro.episodes, "episodes to play")->check(CLI::Range(1, 100));
   render->add_option("--max-frames", ro.max_frames, "stop after this many frames (0: no limit)")
       ->check(CLI::Range(0, 100000));
   render->add_option("--size", ro.size, "image side in pixels")->check(CLI::Range(64, 4096));
   render->add_option("--frame-ms", ro.frame_ms, "GIF delay per frame in milliseconds")->check(CLI::Range(10, 10000));
-  render->add_flag("--no-png", no_png, "write the GIF only");
+  render->add_flag("--no-png", a.no_png, "write the GIF only");
   render->add_flag("--force", ro.force, "overwrite an earlier render in the output folder");
+}
 
-  auto* heatmap = app.add_subcommand("heatmap", "per-cell mean KL and visits of a trained agent on a grid scenario");
-  std::string heat_ckpt, heat_scenario;
-  std::vector<std::string> heat_params;
-  int heat_episodes = 200;
-  bool heat_greedy = false;
-  infobot::runner::HeatmapOptions ho;
-  heatmap->add_option("CHECKPOINT", heat_ckpt, "runs/.../checkpoints/latest.pt")->required();
-  heatmap->add_option("--scenario", heat_scenario, "a scenario name or JSON file (default: the run's own scenario)");
-  heatmap->add_option("--param,-p", heat_params, "scenario parameter override name=value (repeatable)");
-  heatmap->add_option("--episodes", heat_episodes, "episodes")->check(CLI::Range(1, 1000000));
-  heatmap->add_flag("--greedy", heat_greedy, "mode actions and the bottleneck's mean (default: sample, as in training)");
-  heatmap->add_option("--out", ho.out_dir, "output folder (default <run>/heatmap)");
-  heatmap->add_option("--size", ho.size, "image side in pixels")->check(CLI::Range(64, 4096));
-  heatmap->add_flag("--force", ho.force, "overwrite an earlier heatmap in the output folder");
+// `infobot heatmap` and `infobot report`.
+void AddHeatmapAndReport(CLI::App& app, Args& a) {
+  auto* heatmap = a.heatmap =
+      app.add_subcommand("heatmap", "per-cell mean KL and visits of a trained agent on a grid scenario");
+  heatmap->add_option("CHECKPOINT", a.heat_ckpt, "runs/.../checkpoints/latest.pt")->required();
+  heatmap->add_option("--scenario", a.heat_scenario, "a scenario name or JSON file (default: the run's own scenario)");
+  heatmap->add_option("--param,-p", a.heat_params, "scenario parameter override name=value (repeatable)");
+  heatmap->add_option("--episodes", a.heat_episodes, "episodes")->check(CLI::Range(1, 1000000));
+  heatmap->add_flag("--greedy", a.heat_greedy,
+                    "mode actions and the bottleneck's mean (default: sample, as in training)");
+  heatmap->add_option("--out", a.ho.out_dir, "output folder (default <run>/heatmap)");
+  heatmap->add_option("--size", a.ho.size, "image side in pixels")->check(CLI::Range(64, 4096));
+  heatmap->add_flag("--force", a.ho.force, "overwrite an earlier heatmap in the output folder");
 
-  auto* report = app.add_subcommand("report", "write the comparison table (report.md, report.csv) and plots");
-  std::string report_dir;
-  report->add_option("EXPERIMENT_DIR", report_dir, "runs/<experiment>")->required();
+  a.report = app.add_subcommand("report", "write the comparison table (report.md, report.csv) and plots");
+  a.report->add_option("EXPERIMENT_DIR", a.report_dir, "runs/<experiment>")->required();
+}
+
+// `infobot validate FILE`: each variant's resolved config on stdout (keyed by variant when there
+// are several), then "FILE: ok" on stderr.
+void Validate(const std::string& file, const std::vector<std::string>& set) {
+  infobot::runner::PlanOptions po;
+  po.set = set;
+  const auto plan = infobot::runner::LoadPlanFile(file, po);
+  if (plan.variants.size() == 1) {
+    std::cout << plan.variants[0].resolved.dump(2) << "\n";
+  } else {
+    infobot::Json all = infobot::Json::object();
+    for (const auto& v : plan.variants) all[v.variant] = v.resolved;
+    std::cout << all.dump(2) << "\n";
+  }
+  std::cerr << file << ": ok (" << plan.variants.size() << " variant(s))\n";
+}
+
+// `infobot train RUN_DIR`: SIGINT and SIGTERM stop it at its next checkpoint; a failure is also
+// written to the run's summary.json. Returns the exit status.
+int Train(const std::string& dir, bool resume) {
+  struct sigaction sa = {};
+  sa.sa_handler = OnStop;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  try {
+    return infobot::runner::TrainRun(dir, resume, &g_stop, std::cout);
+  } catch (const std::exception& e) {
+    // Leave the reason in the run's summary too (the launcher shows the log's last line).
+    std::cerr << "infobot: error: " << e.what() << "\n";
+    try {
+      infobot::runner::WriteFileAtomic(dir + "/summary.json",
+                                       infobot::Json{{"status", "failed"}, {"error", e.what()}}.dump(2) + "\n");
+    } catch (...) {
+    }
+    return dynamic_cast<const infobot::ConfigError*>(&e) ? 2 : 1;
+  }
+}
+
+// `infobot report EXPERIMENT_DIR`: writes and prints the report, then runs the plot script.
+void Report(const std::string& dir, const std::string& plot_script) {
+  const auto r = infobot::runner::WriteReport(dir);
+  std::cout << r.markdown << "\nwrote " << r.markdown_path << " and " << r.csv_path << "\n";
+  std::cout.flush();
+  const std::string cmd = "/usr/bin/python3 '" + plot_script + "' '" + dir + "'";
+  if (std::system(cmd.c_str()) != 0)
+    std::cerr << "infobot: plots skipped (scripts/plot needs Debian's python3-matplotlib: scripts/setup installs it)\n";
+}
+
+// `infobot render` with the random policy: TARGET is required, the output folder defaults to
+// renders/<scenario> ('/' in the name becoming '_').
+infobot::runner::RenderResult RenderRandom(Args& a) {
+  if (a.render_target.empty())
+    throw infobot::ConfigError("TARGET", "name a scenario or a JSON file (or pass --checkpoint)");
+  if (a.render_greedy) throw infobot::ConfigError("--greedy", "only with --checkpoint (the random policy has no mode)");
+  const auto scenario = infobot::runner::ScenarioFromTarget(a.render_target, a.render_params);
+  if (a.ro.out_dir.empty()) {
+    std::string name = scenario->info().name;
+    for (char& c : name)
+      if (c == '/') c = '_';
+    a.ro.out_dir = "renders/" + name;
+  }
+  return infobot::runner::RenderEpisodes(scenario, a.ro);
+}
+
+// `infobot render`: plays the episodes (a checkpoint's policy or the random one) and prints what
+// it wrote and each episode's return.
+void Render(Args& a) {
+  a.ro.seed = static_cast<uint64_t>(a.render_seed);
+  a.ro.pngs = !a.no_png;
+  infobot::runner::RenderResult r;
+  if (!a.render_ckpt.empty())
+    r = infobot::runner::RenderCheckpoint(a.render_ckpt, a.render_target, a.render_params, a.render_greedy, a.ro);
+  else
+    r = RenderRandom(a);
+  std::cout << "wrote " << r.gif << " (" << r.frames << " frames, " << r.actor << ")";
+  if (!r.pngs.empty())
+    std::cout << " and " << r.pngs.size() << " PNG frames in " << std::filesystem::path(r.gif).parent_path().string();
+  std::cout << "\n";
+  for (size_t e = 0; e < r.returns.size(); ++e)
+    std::cout << "episode " << e << ": return " << r.returns[e] << " (mean over agents)\n";
+}
+
+// Runs the parsed subcommand; returns the exit status (errors are thrown).
+int RunCommand(Args& a, const char* argv0) {
+  const std::string plot_script = std::string(INFOBOT_SOURCE_DIR) + "/scripts/plot";
+  if (*a.list) {
+    std::cout << (a.markdown ? infobot::runner::CatalogueMarkdown() : infobot::runner::CatalogueText(a.names_only));
+  } else if (*a.validate) {
+    Validate(a.validate_file, a.validate_set);
+  } else if (*a.run) {
+    a.lo.self_exe = SelfExe(argv0);
+    a.lo.plot_script = plot_script;
+    return infobot::runner::LaunchExperiment(a.run_file, a.lo, std::cout);
+  } else if (*a.train) {
+    return Train(a.train_dir, a.train_resume);
+  } else if (*a.eval) {
+    infobot::runner::EvalCheckpoint(a.eval_ckpt, a.eval_scenario, a.eval_params, a.eval_episodes, !a.eval_stochastic,
+                                    std::cout);
+  } else if (*a.heatmap) {
+    infobot::runner::HeatmapCheckpoint(a.heat_ckpt, a.heat_scenario, a.heat_params, a.heat_episodes, a.heat_greedy,
+                                       a.ho, std::cout);
+  } else if (*a.report) {
+    Report(a.report_dir, plot_script);
+  } else if (*a.render) {
+    Render(a);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"infobot: information-bottleneck RL scenarios and experiments"};
+  app.require_subcommand(1);
+  Args a;
+  AddListAndValidate(app, a);
+  AddRunAndTrain(app, a);
+  AddEval(app, a);
+  AddRender(app, a);
+  AddHeatmapAndReport(app, a);
 
   try {
     app.parse(argc, argv);
@@ -159,81 +302,8 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  const std::string plot_script = std::string(INFOBOT_SOURCE_DIR) + "/scripts/plot";
   try {
-    if (*list) {
-      ListScenarios(names_only);
-    } else if (*validate) {
-      infobot::runner::PlanOptions po;
-      po.set = validate_set;
-      const auto plan = infobot::runner::LoadPlanFile(validate_file, po);
-      if (plan.variants.size() == 1) {
-        std::cout << plan.variants[0].resolved.dump(2) << "\n";
-      } else {
-        infobot::Json all = infobot::Json::object();
-        for (const auto& v : plan.variants) all[v.variant] = v.resolved;
-        std::cout << all.dump(2) << "\n";
-      }
-      std::cerr << validate_file << ": ok (" << plan.variants.size() << " variant(s))\n";
-    } else if (*run) {
-      lo.self_exe = SelfExe(argv[0]);
-      lo.plot_script = plot_script;
-      return infobot::runner::LaunchExperiment(run_file, lo, std::cout);
-    } else if (*train) {
-      struct sigaction sa = {};
-      sa.sa_handler = OnStop;
-      sigemptyset(&sa.sa_mask);
-      sigaction(SIGINT, &sa, nullptr);
-      sigaction(SIGTERM, &sa, nullptr);
-      try {
-        return infobot::runner::TrainRun(train_dir, train_resume, &g_stop, std::cout);
-      } catch (const std::exception& e) {
-        // Leave the reason in the run's summary too (the launcher shows the log's last line).
-        std::cerr << "infobot: error: " << e.what() << "\n";
-        try {
-          infobot::runner::WriteFileAtomic(train_dir + "/summary.json",
-                                           infobot::Json{{"status", "failed"}, {"error", e.what()}}.dump(2) + "\n");
-        } catch (...) {
-        }
-        return dynamic_cast<const infobot::ConfigError*>(&e) ? 2 : 1;
-      }
-    } else if (*eval) {
-      infobot::runner::EvalCheckpoint(eval_ckpt, eval_scenario, eval_params, eval_episodes, !eval_stochastic, std::cout);
-    } else if (*heatmap) {
-      infobot::runner::HeatmapCheckpoint(heat_ckpt, heat_scenario, heat_params, heat_episodes, heat_greedy, ho,
-                                         std::cout);
-    } else if (*report) {
-      const auto r = infobot::runner::WriteReport(report_dir);
-      std::cout << r.markdown << "\nwrote " << r.markdown_path << " and " << r.csv_path << "\n";
-      std::cout.flush();
-      const std::string cmd = "/usr/bin/python3 '" + plot_script + "' '" + report_dir + "'";
-      if (std::system(cmd.c_str()) != 0)
-        std::cerr << "infobot: plots skipped (scripts/plot needs Debian's python3-matplotlib: scripts/setup installs it)\n";
-    } else if (*render) {
-      ro.seed = static_cast<uint64_t>(render_seed);
-      ro.pngs = !no_png;
-      infobot::runner::RenderResult r;
-      if (!render_ckpt.empty()) {
-        r = infobot::runner::RenderCheckpoint(render_ckpt, render_target, render_params, render_greedy, ro);
-      } else {
-        if (render_target.empty()) throw infobot::ConfigError("TARGET", "name a scenario or a JSON file (or pass --checkpoint)");
-        if (render_greedy) throw infobot::ConfigError("--greedy", "only with --checkpoint (the random policy has no mode)");
-        const auto scenario = infobot::runner::ScenarioFromTarget(render_target, render_params);
-        if (ro.out_dir.empty()) {
-          std::string name = scenario->info().name;
-          for (char& c : name)
-            if (c == '/') c = '_';
-          ro.out_dir = "renders/" + name;
-        }
-        r = infobot::runner::RenderEpisodes(scenario, ro);
-      }
-      std::cout << "wrote " << r.gif << " (" << r.frames << " frames, " << r.actor << ")";
-      if (!r.pngs.empty())
-        std::cout << " and " << r.pngs.size() << " PNG frames in " << std::filesystem::path(r.gif).parent_path().string();
-      std::cout << "\n";
-      for (size_t e = 0; e < r.returns.size(); ++e)
-        std::cout << "episode " << e << ": return " << r.returns[e] << " (mean over agents)\n";
-    }
+    return RunCommand(a, argv[0]);
   } catch (const infobot::ConfigError& e) {
     std::cerr << "infobot: error: " << e.what() << "\n";
     return 2;
@@ -244,5 +314,4 @@ int main(int argc, char** argv) {
     std::cerr << "infobot: internal error: " << e.what() << "\n";
     return 1;
   }
-  return 0;
 }

@@ -8,7 +8,7 @@
 #include "core/error.h"
 #include "core/json_reader.h"
 #include "core/rng.h"
-#include "runner/random_policy.h"
+#include "scenarios/random_policy.h"
 
 namespace infobot::runner {
 
@@ -59,7 +59,7 @@ RenderResult RenderEpisodes(const scenarios::ScenarioPtr& scenario, const Render
     std::string Name() const override { return "random policy"; }
 
    private:
-    RandomPolicy policy_;
+    scenarios::RandomPolicy policy_;
   } random(info, SeedFor(o.seed, 1u << 30));
   ActionSource* actor = o.actor ? o.actor : &random;
   io.delivery = actor->Delivery();

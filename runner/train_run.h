@@ -1,8 +1,8 @@
-// runner/train_run.h — one run: train (or play the random policy) for the budget of
+// runner/train_run.h — one run: train the run's agent (run_agent.h) for the budget of
 // runs/<experiment>/<variant>/seed-<k>/config.json, writing that folder's files (run_files.h).
 // This is what `infobot train RUN_DIR` executes in the process the launcher starts per run.
 //
-// The loop, for the trainers: Update(); every `log.every` env steps a metrics row (and a progress
+// The loop: Update(); every `log.every` env steps a metrics row (and a progress
 // line "P <env_steps> <budget> <sps> <return>" on `progress`); every `evaluation.every` env steps
 // and at the end an evaluation on each evaluation scenario (agents/evaluate.h); every
 // `checkpoint.every` env steps and at the end a checkpoint. Schedules are crossings of multiples of
@@ -12,7 +12,7 @@
 // is written, summary.json says "interrupted", and the run returns 130. With `resume` the run loads
 // checkpoints/latest.pt (network, optimiser, generators, counters, environments), cuts the metrics
 // files back to that point and continues: with one thread the rows it writes equal an uninterrupted
-// run's, except the wall-time columns. The random algorithm keeps no checkpoint: it restarts.
+// run's, except the wall-time columns. Every agent checkpoints, the random one included.
 #pragma once
 
 #include <atomic>

@@ -78,4 +78,15 @@ std::string Space::ToString() const {
   return s.str();
 }
 
+void Space::Sample(Rng& rng, int32_t* out) const {
+  INFOBOT_CHECK(is_discrete());
+  for (size_t k = 0; k < nvec_.size(); ++k) out[k] = static_cast<int32_t>(rng.UniformInt(static_cast<uint32_t>(nvec_[k])));
+}
+
+void Space::Sample(Rng& rng, float* out, float unbounded) const {
+  INFOBOT_CHECK(!is_discrete());
+  const float lo = std::isfinite(low_) ? low_ : -unbounded, hi = std::isfinite(high_) ? high_ : unbounded;
+  for (int k = 0; k < size_; ++k) out[k] = static_cast<float>(rng.Uniform(lo, hi));
+}
+
 }  // namespace infobot::scenarios

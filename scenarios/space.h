@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "core/rng.h"
+
 namespace infobot::scenarios {
 
 class Space {
@@ -35,6 +37,13 @@ class Space {
   bool Contains(const int32_t* x) const;  // discrete kinds
   bool Contains(const float* x) const;    // box: finite and within [low, high]
   std::string ToString() const;           // "Discrete(4)", "Box([7, 7, 3], 0, 10)"
+
+  // A uniform sample, the one rule every random actor uses (the random agent, `render`, the
+  // conformance suite, the benchmarks). Discrete kinds: size() ints, component k uniform over
+  // [0, nvec[k]). Box: size() floats uniform over [low, high], a side whose bound is infinite
+  // taking +-`unbounded` instead.
+  void Sample(Rng& rng, int32_t* out) const;
+  void Sample(Rng& rng, float* out, float unbounded = 1.f) const;
 
  private:
   Kind kind_ = Kind::kBox;

@@ -24,7 +24,7 @@ add_executable(infobot_core_tests
   render/canvas_test.cpp
 )
 target_link_libraries(infobot_core_tests PRIVATE infobot_catch_main infobot_runner infobot_flags Catch2::Catch2)
-infobot_link_scenarios(infobot_core_tests)
+infobot_link_registries(infobot_core_tests)
 catch_discover_tests(infobot_core_tests TEST_PREFIX "core:" PROPERTIES LABELS "core")
 
 # LibTorch tests reuse the agents library's precompiled header.
@@ -47,7 +47,8 @@ target_link_libraries(infobot_agents_tests PRIVATE infobot_agents infobot_comm i
 target_precompile_headers(infobot_agents_tests REUSE_FROM infobot_agents)
 # The LibTorch tests' own main includes Catch2's runner too: the same GCC 12 false positive.
 set_source_files_properties(agents/main.cpp PROPERTIES COMPILE_OPTIONS -Wno-error=maybe-uninitialized)
-infobot_link_scenarios(infobot_agents_tests)
+infobot_link_registries(infobot_agents_tests)
+infobot_link_trainers(infobot_agents_tests)
 catch_discover_tests(infobot_agents_tests TEST_PREFIX "agents:" PROPERTIES LABELS "agents")
 
 # The command line, exit codes and messages, through the real binary.

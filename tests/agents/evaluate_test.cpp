@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "agents/env_tensors.h"
 #include "agents/evaluate.h"
 #include "scenarios/vector_env.h"
 

@@ -182,11 +182,10 @@ struct Run {
   std::vector<std::vector<double>> stats;
 };
 Run Train(const std::string& scenario, const Json& params, bool fused, const NetworkOptions& net, int updates, bool bonus) {
-  fast::SetEnabled(fused);
   auto s = scenarios::MakeScenario(scenario, params);
   scenarios::VectorEnv env(s, 4, 3);
   torch::manual_seed(4);
-  Policy policy(testing::ShapeOf(env), net);
+  Policy policy(testing::ShapeOf(env), net, /*kernels=*/fused);
   {
     torch::NoGradGuard no_grad;
     auto* lin = policy->named_modules()["logits"]->as<torch::nn::LinearImpl>();
@@ -210,7 +209,6 @@ Run Train(const std::string& scenario, const Json& params, bool fused, const Net
     for (const auto& p : policy->parameters()) flat.push_back(p.detach().reshape({-1}).clone());
     run.params.push_back(torch::cat(flat));
   }
-  fast::SetEnabled(true);
   return run;
 }
 
@@ -255,10 +253,12 @@ TEST_CASE("fused A2C: taken only where it applies", "[fused]") {
     Policy policy(testing::ShapeOf(env), NetworkOptions{});
     A2C a2c(env, policy, A2COptions{});
     CHECK(a2c.Fusable());
-    fast::SetEnabled(false);
-    CHECK_FALSE(a2c.Fusable());
-    fast::SetEnabled(true);
     a2c.SetSignalling(0.1);
+    CHECK_FALSE(a2c.Fusable());
+  }
+  {
+    Policy policy(testing::ShapeOf(env), NetworkOptions{}, /*kernels=*/false);  // agent.fast false
+    A2C a2c(env, policy, A2COptions{});
     CHECK_FALSE(a2c.Fusable());
   }
   {

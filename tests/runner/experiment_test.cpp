@@ -90,7 +90,7 @@ TEST_CASE("bad experiment files: one clear message each", "[experiment]") {
        "/budget/env_steps: must be at least num_envs (8)"},
       // 16. an unknown algorithm, with the allowed values
       {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"algorithm": "randon"}})",
-       "/agent/algorithm: expected one of \"a2c\", \"ppo\", \"reinforce\" or \"random\", got \"randon\"; did you mean \"random\"?"},
+       "/agent/algorithm: expected one of \"a2c\", \"ppo\", \"random\" or \"reinforce\", got \"randon\"; did you mean \"random\"?"},
       // 17. duplicate seeds
       {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "seeds": [1, 2, 1]})",
        "/seeds/2: seed 1 is listed twice"},
@@ -214,8 +214,8 @@ TEST_CASE("variants are JSON merge patches onto the base", "[experiment]") {
   CHECK(find("infobot").agent.network.z_dim == 8);           // the base's value
   CHECK(find("baseline").agent.network.bottleneck == "none");  // objects merge...
   CHECK(find("baseline").agent.network.z_dim == 8);            // ...keeping the base's other keys
-  CHECK(find("baseline").agent.a2c.common.beta == 0.05);
-  CHECK(find("zero_kl").agent.a2c.common.beta == 0.0);
+  CHECK(find("baseline").agent.options.Float("beta") == 0.05);
+  CHECK(find("zero_kl").agent.options.Float("beta") == 0.0);
   CHECK(find("no_z").agent.network.z_dim == 16);  // null deletes the base's key: the default returns
   REQUIRE(find("zero_kl").references.size() == 1);
   CHECK(find("infobot").references.empty());
@@ -245,7 +245,7 @@ TEST_CASE("plans: --set overrides, the variant filter and the seed count", "[exp
   REQUIRE(plan.variants.size() == 1);
   const Experiment& e = plan.variants[0];
   CHECK(e.variant == "baseline");
-  CHECK(e.agent.a2c.common.lr == 0.002);
+  CHECK(e.agent.options.Float("lr") == 0.002);
   CHECK(e.num_envs == 2);
   CHECK(e.scenario->params().Str("goal_side") == "left");  // a bare word is a string
   CHECK(e.description == "quick");

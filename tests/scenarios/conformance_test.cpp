@@ -23,13 +23,11 @@ void RandomActions(VectorEnv& env, int i, Rng& rng) {
   const ScenarioInfo& in = env.info();
   int32_t* d = env.discrete_actions() + static_cast<size_t>(i) * in.discrete_size();
   float* c = env.continuous_actions() + static_cast<size_t>(i) * in.continuous_size();
-  for (const auto& a : in.agents) {
-    for (int32_t n : a.discrete_actions.nvec()) *d++ = static_cast<int32_t>(rng.UniformInt(static_cast<uint32_t>(n)));
-    for (int k = 0; k < a.continuous_actions.size(); ++k) {
-      const float lo = std::isfinite(a.continuous_actions.low()) ? a.continuous_actions.low() : -2.f;
-      const float hi = std::isfinite(a.continuous_actions.high()) ? a.continuous_actions.high() : 2.f;
-      *c++ = static_cast<float>(rng.Uniform(lo, hi));
-    }
+  for (const auto& a : in.agents) {  // +-2 where a box is unbounded: past the usual [-1, 1]
+    a.discrete_actions.Sample(rng, d);
+    d += a.discrete_actions.size();
+    a.continuous_actions.Sample(rng, c, 2.f);
+    c += a.continuous_actions.size();
   }
 }
 

@@ -1,0 +1,70 @@
+// runner/run_agent.cpp — see run_agent.h.
+#include "runner/run_agent.h"
+
+#include <algorithm>
+
+#include "agents/algorithm.h"
+#include "agents/env_tensors.h"
+#include "agents/explore/count.h"
+#include "agents/explore/infobot.h"
+#include "agents/trainer.h"
+#include "agents/trainer_registry.h"
+#include "comm/gate.h"
+
+namespace infobot::runner {
+
+namespace {
+
+int MessageBlocks(const scenarios::ScenarioPtr& s) { return s->info().agents[0].message_blocks; }
+
+void WithholdAll(scenarios::VectorEnv& env) {
+  const size_t a = static_cast<size_t>(env.info().num_agents());
+  std::fill(env.delivery(), env.delivery() + env.num_envs() * a * a, 0);
+}
+
+}  // namespace
+
+bool Learns(const Experiment& e) { return agents::AlgorithmRegistry::Get().Find(e.agent.algorithm)->learns; }
+
+bool MeasuresComm(const Experiment& e, const scenarios::ScenarioPtr& s) { return Learns(e) && MessageBlocks(s) > 0; }
+
+bool AnalysesUtterances(const Experiment& e, const scenarios::ScenarioPtr& s) {
+  if (!Learns(e) || s->info().label_names.empty()) return false;
+  for (const auto& a : s->info().agents)
+    if (a.utterance_component >= 0) return true;
+  return false;
+}
+
+std::unique_ptr<agents::Agent> MakeRunAgent(const Experiment& e, uint64_t seed, scenarios::VectorEnv& env) {
+  if (e.agent.comm.mode == "off") WithholdAll(env);  // before the agent's first Reset
+  auto agent = agents::MakeAgent(env, e.agent, seed);
+  auto* t = dynamic_cast<agents::Trainer*>(agent.get());
+  if (!t) return agent;  // the loader refuses these settings for algorithms that do not learn
+  const auto& c = e.agent.comm;
+  if (c.mode == "gate") t->SetGoalFilter(std::make_shared<comm::MessageGate>(MessageBlocks(e.scenario), c.tau));
+  if (c.signal_coef > 0) t->SetSignalling(c.signal_coef);
+  if (c.differentiable) t->SetDifferentiableMessages(true);
+  if (c.predict_goal > 0) t->SetGoalPrediction(c.predict_goal);
+  const auto& b = e.agent.bonus;
+  if (b.type == "count") t->SetBonus(std::make_shared<agents::CountBonus>(b.beta));
+  if (b.type == "infobot")
+    t->SetBonus(agents::InfoBotBonus::FromCheckpoint(b.checkpoint, agents::EnvTensors(env).shape(), b.beta));
+  return agent;
+}
+
+agents::EvalOptions EvalOptionsFor(const Experiment& e, const scenarios::ScenarioPtr& s, uint64_t seed) {
+  agents::EvalOptions o;
+  o.episodes = e.eval_episodes;
+  o.greedy = e.eval_greedy;
+  o.seed = seed;
+  o.withhold_messages = e.agent.comm.mode == "off";
+  if (MeasuresComm(e, s)) {
+    if (e.agent.comm.mode == "gate")
+      o.filter = std::make_shared<comm::MessageGate>(MessageBlocks(s), e.agent.comm.tau);
+    else
+      o.filter = std::make_shared<comm::MessageGate>(MessageBlocks(s), 0.0, /*filter=*/false);
+  }
+  return o;
+}
+
+}  // namespace infobot::runner

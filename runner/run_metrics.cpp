@@ -1,0 +1,80 @@
+// runner/run_metrics.cpp — see run_metrics.h.
+#include "runner/run_metrics.h"
+
+#include "runner/run_agent.h"
+
+namespace infobot::runner {
+
+namespace {
+
+// A named value of a list of (name, value) pairs; null when absent.
+Json Named(const std::vector<std::pair<std::string, double>>& values, const std::string& name) {
+  for (const auto& [n, v] : values)
+    if (n == name) return v;
+  return Json();
+}
+
+}  // namespace
+
+template <class Source>
+void RunMetrics::Declare(Producers<Source>* list, std::string name, std::function<Json(const Source&)> get) {
+  columns_.push_back(name);
+  list->emplace_back(std::move(name), std::move(get));
+}
+
+RunMetrics::RunMetrics(const Experiment& e) {
+  using agents::EvalResult;
+  using agents::UpdateStats;
+  columns_ = {"step", "update", "wall_seconds", "sps"};
+  Declare<UpdateStats>(&update_, "episodes", [](const UpdateStats& s) { return Json(s.episodes); });
+  Declare<UpdateStats>(&update_, "return", [](const UpdateStats& s) { return s.episodes > 0 ? Json(s.mean_return) : Json(); });
+  Declare<UpdateStats>(&update_, "length", [](const UpdateStats& s) { return s.episodes > 0 ? Json(s.mean_length) : Json(); });
+  for (const auto& m : e.scenario->info().metric_names)
+    Declare<UpdateStats>(&update_, m, [m](const UpdateStats& s) { return Named(s.episode_metrics, m); });
+  if (Learns(e)) {
+    Declare<UpdateStats>(&update_, "policy_loss", [](const UpdateStats& s) { return Json(s.policy_loss); });
+    Declare<UpdateStats>(&update_, "value_loss", [](const UpdateStats& s) { return Json(s.value_loss); });
+    Declare<UpdateStats>(&update_, "entropy", [](const UpdateStats& s) { return Json(s.entropy); });
+    Declare<UpdateStats>(&update_, "kl", [](const UpdateStats& s) { return Json(s.kl); });
+    Declare<UpdateStats>(&update_, "bonus", [](const UpdateStats& s) { return Json(s.bonus); });
+  }
+  // The statistics the communication setting produces (the gate's, the losses' of comm/).
+  std::vector<std::string> named;
+  if (e.agent.comm.mode == "gate") named.insert(named.end(), {"comm_rate", "message_kl"});
+  if (e.agent.comm.signal_coef > 0) named.push_back("utterance_info");
+  if (e.agent.comm.predict_goal > 0) named.insert(named.end(), {"goal_prediction", "goal_accuracy"});
+  for (const auto& n : named)
+    Declare<UpdateStats>(&update_, n, [n](const UpdateStats& s) { return Named(s.filter_stats, n); });
+
+  for (const auto& es : e.eval_scenarios) {
+    const std::string p = "eval/" + es.label + "/";
+    auto& list = eval_.emplace_back();
+    Declare<EvalResult>(&list, p + "return", [](const EvalResult& r) { return Json(r.mean_return); });
+    Declare<EvalResult>(&list, p + "length", [](const EvalResult& r) { return Json(r.mean_length); });
+    if (Learns(e)) Declare<EvalResult>(&list, p + "kl", [](const EvalResult& r) { return Json(r.mean_kl); });
+    if (MeasuresComm(e, es.scenario))
+      for (const std::string n : {"comm_rate", "message_kl"})
+        Declare<EvalResult>(&list, p + n, [n](const EvalResult& r) { return Named(r.filter_stats, n); });
+    if (AnalysesUtterances(e, es.scenario)) {
+      Declare<EvalResult>(&list, p + "utterance_entropy",
+                          [](const EvalResult& r) { return r.utterances.empty() ? Json() : Json(r.utterances.Entropy()); });
+      const auto& labels = es.scenario->info().label_names;
+      for (size_t l = 0; l < labels.size(); ++l)
+        Declare<EvalResult>(&list, p + "mi_" + labels[l], [l](const EvalResult& r) {
+          return r.utterances.empty() ? Json() : Json(r.utterances.MutualInformation(l));
+        });
+    }
+    for (const auto& m : es.scenario->info().metric_names)
+      Declare<EvalResult>(&list, p + m, [m](const EvalResult& r) { return Named(r.metrics, m); });
+  }
+}
+
+void RunMetrics::FromUpdate(const agents::UpdateStats& stats, Json* row) const {
+  for (const auto& [name, get] : update_) (*row)[name] = get(stats);
+}
+
+void RunMetrics::FromEval(size_t k, const agents::EvalResult& result, Json* row) const {
+  for (const auto& [name, get] : eval_[k]) (*row)[name] = get(result);
+}
+
+}  // namespace infobot::runner
