@@ -36,6 +36,7 @@ add_executable(infobot_agents_tests
   agents/reinforce_test.cpp
   agents/decision_state_test.cpp
   agents/trainer_test.cpp
+  agents/algorithm_test.cpp
   agents/goal_provider_test.cpp
   agents/evaluate_test.cpp
   agents/fast_mlp_test.cpp
@@ -59,6 +60,11 @@ set_tests_properties(cli:smoke PROPERTIES LABELS "cli")
 add_test(NAME cli:run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_test.sh $<TARGET_FILE:infobot>
                                    ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli:run PROPERTIES LABELS "cli" TIMEOUT 600)
+
+# docs/scenarios.md is generated from the parameter tables; stale is a failure.
+add_test(NAME cli:docs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/docs_test.sh $<TARGET_FILE:infobot>
+                                    ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli:docs PROPERTIES LABELS "cli")
 
 # The layering (DESIGN.md): no folder includes a higher one; no LibTorch below agents/.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P

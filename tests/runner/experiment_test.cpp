@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "agents/algorithm.h"
+
 using namespace infobot;
 using namespace infobot::runner;
 
@@ -148,12 +150,53 @@ TEST_CASE("bad experiment files: one clear message each", "[experiment]") {
       // 32. the gate with another trainer
       {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"algorithm": "ppo", "comm": {"mode": "gate"}}})",
        "/agent/comm/mode: the listener gate is implemented for \"a2c\" only"},
+      // an algorithm's option misspelt: its own table suggests the name
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"algorithm": "ppo", "options": {"n_step": 64}}})",
+       "/agent/options/n_step: unknown key; did you mean \"n_steps\"?"},
+      // a value outside the algorithm's table's range
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"options": {"rms_alpha": 2}}})",
+       "/agent/options/rms_alpha: expected a number in [0, 1], got 2"},
+      // the random agent has no options
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"algorithm": "random", "options": {}}})",
+       "/agent/options: unknown key"},
   };
   REQUIRE(table.size() >= 15);
   for (size_t i = 0; i < table.size(); ++i) {
     INFO("case " << i + 1 << ": " << table[i].first);
     CHECK_THAT(ErrorOf(table[i].first), Catch::StartsWith(table[i].second));
   }
+}
+
+TEST_CASE("agent.options resolve against the algorithm's own table, with its defaults", "[experiment][algorithm]") {
+  auto agent = [](const std::string& block) {
+    return LoadExperiment(Json::parse(R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": )" + block + "}"))
+        .agent;
+  };
+  const auto a2c = agent(R"({"options": {"lr": 0.002}})");
+  CHECK(a2c.algorithm == "a2c");
+  CHECK(a2c.options.Float("lr") == 0.002);
+  CHECK(a2c.options.Int("n_steps") == 5);
+  CHECK(a2c.options.Float("rms_eps") == 1e-5);
+  const auto ppo = agent(R"({"algorithm": "ppo"})");
+  CHECK(ppo.options.Float("lr") == 3e-4);
+  CHECK(ppo.options.Float("entropy_coef") == 0.0);
+  CHECK(ppo.options.Int("n_steps") == 2048);
+  CHECK(ppo.options.Float("gae_lambda") == 0.95);
+  const auto reinforce = agent(R"({"algorithm": "reinforce"})");
+  CHECK(reinforce.options.Float("lr") == 1e-3);
+  CHECK(reinforce.options.Bool("value_baseline"));
+  const auto random = agent(R"({"algorithm": "random"})");
+  CHECK(random.options.ToJson() == Json::object());
+  CHECK(random.ToJson() == Json{{"algorithm", "random"}});
+  // The resolved block holds only the chosen algorithm's options.
+  CHECK(ppo.ToJson()["options"].contains("clip"));
+  CHECK_FALSE(ppo.ToJson()["options"].contains("rms_alpha"));
+  // Every registered algorithm's table and capabilities.
+  const auto names = agents::AlgorithmRegistry::Get().Names();
+  CHECK(names == std::vector<std::string>{"a2c", "ppo", "random", "reinforce"});
+  CHECK(agents::AlgorithmRegistry::Get().Find("a2c")->comm_aids);
+  CHECK_FALSE(agents::AlgorithmRegistry::Get().Find("ppo")->central_critic);
+  CHECK_FALSE(agents::AlgorithmRegistry::Get().Find("random")->learns);
 }
 
 TEST_CASE("a missing file is a config error naming it", "[experiment]") {
