@@ -25,8 +25,7 @@ A2C::A2C(scenarios::VectorEnv& env, Policy policy, const A2COptions& options)
 }
 
 bool A2C::Fusable() const {
-  return policy_->kernels() && policy_->options().body == "mlp" && !filter_ && !goal_provider_ && !differentiable_ &&
-         !predicts_goal() && signal_coef_ == 0;
+  return policy_->kernels() && policy_->options().body == "mlp" && !filter_ && !goal_provider_ && !extension_;
 }
 
 void A2C::Uniforms(float* out, int n) {
@@ -51,6 +50,8 @@ void A2C::Normals(float* out, int n) {  // Marsaglia's polar method: two normals
   }
 }
 
+// Longer than about 80 lines on purpose: the whole algorithm, rollout to optimiser step, reads top
+// to bottom in one function (CleanRL's habit).
 UpdateStats A2C::FusedUpdate() {
   using Clock = std::chrono::steady_clock;
   UpdateStats stats;
@@ -183,6 +184,8 @@ UpdateStats A2C::FusedUpdate() {
   return Finish(stats);
 }
 
+// Longer than about 80 lines on purpose: the whole algorithm, rollout to optimiser step, reads top
+// to bottom in one function (CleanRL's habit).
 UpdateStats A2C::Update() {
   using Clock = std::chrono::steady_clock;
   if (Fusable()) return FusedUpdate();
@@ -211,7 +214,7 @@ UpdateStats A2C::Update() {
     }
     obs.push_back(obs_);
     goal.push_back(goal_in);
-    if (predicts_goal()) labels.push_back(io_.Labels());  // the speakers' goals at t
+    if (extension_ && extension_->NeedsLabels()) labels.push_back(io_.Labels());  // e.g. the speakers' goals at t
     disc.push_back(d);
     cont.push_back(c);
     kls.push_back(kl);
@@ -267,20 +270,10 @@ UpdateStats A2C::Update() {
   const auto obs_seq = torch::stack(obs), goal_seq = torch::stack(goal), starts_seq = torch::stack(starts);
   const auto eps_seq = policy_->has_bottleneck() ? torch::stack(eps) : torch::Tensor();
   auto out = policy_->Sequence(obs_seq, goal_seq, h0, starts_seq, eps_seq);
-  torch::Tensor st_goal;  // the messages, straight-through: gradients reach the speakers of t - 1
-  if (differentiable_ || predicts_goal()) {
-    const auto probs = out.dist.log_probs()[utterance_component_].exp().view({T, N, -1});
-    const auto said = torch::stack(disc).select(-1, utterance_component_);
-    st_goal = StraightThrough(goal_seq, probs, said);
-  }
-  torch::Tensor prediction_loss;
-  double prediction_accuracy = 0;
-  if (predicts_goal()) {  // the listeners predict each speaker's goal from its message
-    prediction_loss = GoalPredictionLoss(st_goal, torch::stack(labels), &prediction_accuracy);
-    CheckFinite(prediction_loss, "the goal-prediction loss");
-  }
-  // The same forward pass again, on messages whose gradient reaches the speakers' utterance heads.
-  if (differentiable_) out = policy_->Sequence(obs_seq, st_goal, h0, starts_seq, eps_seq);
+  if (extension_)  // e.g. comm/'s losses, which may run the pass again on straight-through messages
+    extension_->Prepare(*policy_, Rollout{obs_seq, goal_seq, starts_seq, eps_seq, h0, torch::stack(disc),
+                                          labels.empty() ? torch::Tensor() : torch::stack(labels)},
+                        &out);
   const auto flat_d = disc[0].defined() ? torch::cat(disc) : torch::Tensor();
   const auto flat_c = cont[0].defined() ? torch::cat(cont) : torch::Tensor();
   const auto log_prob = out.dist.LogProb(flat_d, flat_c);
@@ -293,16 +286,13 @@ UpdateStats A2C::Update() {
   CheckFinite(value_loss, "the value loss");
   CheckFinite(kl, "the bottleneck KL");
   auto loss = policy_loss + common_.value_coef * value_loss - common_.entropy_coef * entropy + beta * kl;
-  if (signal_coef_ > 0) {  // positive signalling: reward informative utterances
-    const auto info = UtteranceInformation(out.dist);
-    CheckFinite(info, "the utterance information");
-    loss = loss - signal_coef_ * info;
-    stats.filter_stats.emplace_back("utterance_info", info.item<double>());
-  }
-  if (prediction_loss.defined()) {
-    loss = loss + predict_coef_ * prediction_loss;
-    stats.filter_stats.emplace_back("goal_prediction", prediction_loss.item<double>());
-    stats.filter_stats.emplace_back("goal_accuracy", prediction_accuracy);
+  if (extension_) {
+    for (const auto& term : extension_->Terms(out)) {
+      CheckFinite(term.value, term.what.c_str());
+      loss = loss + term.coef * term.value;
+      if (!term.stat.empty()) stats.filter_stats.emplace_back(term.stat, term.value.item<double>());
+    }
+    for (auto& kv : extension_->Stats()) stats.filter_stats.push_back(std::move(kv));
   }
   stats.seconds_forward += Since(t0);
   t0 = Clock::now();

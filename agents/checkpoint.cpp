@@ -36,7 +36,7 @@ Json Trainer::Metadata() const {
               {"num_envs", env_.num_envs()},
               {"network", policy_->options().ToJson()},
               {"shape", policy_->shape().ToJson()},
-              {"goal_predictor", predicts_goal()},
+              {"heads", heads_},
               {"bonus", bonus_ ? bonus_->name() : "none"}};
 }
 
@@ -120,10 +120,12 @@ void Trainer::SaveCheckpoint(const std::string& path) const {
 
 void Trainer::LoadCheckpoint(const std::string& path) {
   torch::serialize::InputArchive archive;
-  // Keys added to the format later read as their "absent" value in older files.
-  CheckMetadata(path, OpenCheckpoint(path, "checkpoint", &archive), Metadata(),
-                {"format", "algorithm", "scenario", "num_envs", "network", "shape", "goal_predictor", "bonus"},
-                {{"goal_predictor", false}, {"bonus", "none"}});
+  Json meta = OpenCheckpoint(path, "checkpoint", &archive);
+  // Keys added to the format later read as their "absent" value in older files; those files named
+  // their one possible head with a flag.
+  if (!meta.contains("heads") && meta.value("goal_predictor", false)) meta["heads"] = {"goal_predictor"};
+  CheckMetadata(path, meta, Metadata(), {"format", "algorithm", "scenario", "num_envs", "network", "shape", "heads", "bonus"},
+                {{"heads", Json::array()}, {"bonus", "none"}});
   try {
     torch::serialize::InputArchive net, opt;
     archive.read("policy", net);

@@ -2,9 +2,10 @@
 // state are Trainer::SaveCheckpoint / LoadCheckpoint (trainer.h), defined in checkpoint.cpp.
 //
 // A checkpoint is a LibTorch archive holding:
-//   metadata    JSON string: format, algorithm, scenario, num_envs, network, shape, goal_predictor,
-//               bonus (what must match for a checkpoint to continue a run)
-//   policy      the network's parameters and buffers (the goal-prediction head with them)
+//   metadata    JSON string: format, algorithm, scenario, num_envs, network, shape, heads, bonus
+//               (what must match for a checkpoint to continue a run)
+//   policy      the network's parameters and buffers (extension heads such as comm's goal
+//               predictor with them)
 //   optimizer   the optimiser's state
 //   generator   the trainer's random generator
 //   env_state   uint8 [bytes]: every environment instance's state (Env::SaveState)

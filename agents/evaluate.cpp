@@ -11,74 +11,6 @@
 
 namespace infobot::agents {
 
-double UtteranceCounts::Entropy() const {
-  if (spoken == 0) return 0.0;
-  double h = 0;
-  for (int64_t c : symbol)
-    if (c > 0) {
-      const double p = static_cast<double>(c) / spoken;
-      h -= p * std::log(p);
-    }
-  return h;
-}
-
-double UtteranceCounts::MutualInformation(size_t label) const {
-  const auto& j = joint[label];
-  const size_t values = label_values[label].size();
-  int64_t n = 0;
-  for (int64_t c : j) n += c;
-  if (n == 0) return 0.0;
-  std::vector<double> pu(vocab, 0.0), pv(values, 0.0);
-  for (size_t v = 0; v < values; ++v)
-    for (int u = 0; u < vocab; ++u) {
-      const double p = static_cast<double>(j[v * vocab + u]) / n;
-      pu[u] += p;
-      pv[v] += p;
-    }
-  double mi = 0;
-  for (size_t v = 0; v < values; ++v)
-    for (int u = 0; u < vocab; ++u) {
-      const double p = static_cast<double>(j[v * vocab + u]) / n;
-      if (p > 0) mi += p * std::log(p / (pu[u] * pv[v]));
-    }
-  return mi;
-}
-
-std::string UtteranceCounts::GroundingTable() const {
-  std::string md = "| symbol | uses |";
-  for (const auto& name : label_names) md += " " + name + " (P) |";
-  md += "\n|---|---|";
-  for (size_t l = 0; l < label_names.size(); ++l) md += "---|";
-  md += "\n";
-  for (int u = 0; u < vocab; ++u) {
-    if (symbol[u] == 0) continue;
-    char head[64];
-    std::snprintf(head, sizeof(head), "| %d | %lld |", u, static_cast<long long>(symbol[u]));
-    md += head;
-    for (size_t l = 0; l < label_names.size(); ++l) {
-      int64_t best = -1, total = 0;
-      size_t arg = 0;
-      for (size_t v = 0; v < label_values[l].size(); ++v) {
-        const int64_t c = joint[l][v * vocab + u];
-        total += c;
-        if (c > best) {
-          best = c;
-          arg = v;
-        }
-      }
-      char cell[96];
-      if (total == 0)
-        std::snprintf(cell, sizeof(cell), " - |");
-      else
-        std::snprintf(cell, sizeof(cell), " %s (%.2f) |", label_values[l][arg].c_str(), static_cast<double>(best) / total);
-      md += cell;
-    }
-    md += "\n";
-  }
-  if (silent > 0) md += "\nsilent: " + std::to_string(silent) + " of " + std::to_string(silent + spoken) + " agent-steps\n";
-  return md;
-}
-
 EvalResult Evaluate(Policy policy, const scenarios::ScenarioPtr& scenario, const EvalOptions& o) {
   INFOBOT_CHECK(o.episodes >= 1 && o.num_envs >= 1);
   torch::NoGradGuard no_grad;
@@ -98,21 +30,6 @@ EvalResult Evaluate(Policy policy, const scenarios::ScenarioPtr& scenario, const
   EvalResult r;
   std::vector<double> metric_sum(M, 0.0);
   double ret = 0, len = 0, kl_sum = 0;
-  // Utterance counting: agents with an utterance component, in a scenario with labels.
-  const auto& info = env.info();
-  const size_t L = info.label_names.size();
-  UtteranceCounts& uc = r.utterances;
-  int speaker_spec = -1;
-  for (int a = 0; a < agents; ++a)
-    if (info.agents[a].utterance_component >= 0) speaker_spec = a;
-  if (L > 0 && speaker_spec >= 0) {
-    const auto& spec = info.agents[speaker_spec];
-    uc.label_names = info.label_names;
-    uc.label_values = info.label_values;
-    uc.vocab = spec.discrete_actions.nvec()[spec.utterance_component] - (spec.silent_symbol >= 0 ? 1 : 0);
-    uc.symbol.assign(uc.vocab, 0);
-    for (size_t l = 0; l < L; ++l) uc.joint.emplace_back(info.label_values[l].size() * uc.vocab, 0);
-  }
   int64_t kl_count = 0;
   // Instance i contributes its first (episodes + i) / B episodes (as Stable-Baselines3's
   // evaluate_policy): taking the first episodes to finish overall would favour short episodes.
@@ -139,27 +56,9 @@ EvalResult Evaluate(Policy policy, const scenarios::ScenarioPtr& scenario, const
       out.dist.Mode(&d, &c);
     else
       out.dist.Sample(gen, &d, &c);
-    if (!uc.empty()) {
+    if (o.on_actions) {
       const auto acts = d.contiguous();
-      const int64_t* ap = acts.data_ptr<int64_t>();
-      const int64_t comps = acts.size(1);
-      const int32_t* labels = env.labels();
-      for (int i = 0; i < B; ++i)
-        for (int a = 0; a < agents; ++a) {
-          const auto& spec = info.agents[a];
-          if (spec.utterance_component < 0) continue;
-          const int64_t sym = ap[(static_cast<int64_t>(i) * agents + a) * comps + spec.utterance_component];
-          if (sym == spec.silent_symbol) {
-            ++uc.silent;
-            continue;
-          }
-          ++uc.spoken;
-          ++uc.symbol[sym];
-          for (size_t l = 0; l < L; ++l) {
-            const int32_t v = labels[(static_cast<size_t>(i) * agents + a) * L + l];
-            if (v >= 0) ++uc.joint[l][v * uc.vocab + sym];
-          }
-        }
+      o.on_actions(env, acts.data_ptr<int64_t>(), acts.size(1));
     }
     io.WriteActions(d, c);
     env.Step();

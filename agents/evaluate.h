@@ -13,6 +13,7 @@
 #include "agents/policy.h"
 #include "agents/goal_filter.h"
 #include "scenarios/scenario.h"
+#include "scenarios/vector_env.h"
 
 namespace infobot::agents {
 
@@ -27,25 +28,10 @@ struct EvalOptions {
   // instance's environment and the bottleneck KL of each of its agents in that state; for
   // decision-state maps (`infobot heatmap`).
   std::function<void(int instance, int episode, const scenarios::Env& env, const float* kl)> observe;
-};
-
-// Utterances against the speakers' labels (ScenarioInfo::label_names, e.g. a Mordatch speaker's
-// goal type, colour and shape), counted at every evaluation step: the utterance an agent chose in a
-// state, with that state's labels. Silence is counted apart and enters no statistic.
-struct UtteranceCounts {
-  std::vector<std::string> label_names;
-  std::vector<std::vector<std::string>> label_values;
-  int vocab = 0;                            // symbols, silence excluded
-  int64_t silent = 0, spoken = 0;
-  std::vector<int64_t> symbol;              // [vocab]
-  std::vector<std::vector<int64_t>> joint;  // [label][value * vocab + symbol], label value >= 0 only
-
-  bool empty() const { return vocab == 0; }
-  double Entropy() const;                     // H(U) over spoken utterances, nats
-  double MutualInformation(size_t label) const;  // plug-in I(U; label) from the joint counts, nats
-  // For each symbol used: how often, and the value of each label it co-occurs with most, with
-  // P(value | symbol). Markdown.
-  std::string GroundingTable() const;
+  // Called at every step, before the environments step, with the discrete actions chosen for all
+  // rows ([rows x components], instance-major) while `env`'s labels still describe the states they
+  // were chosen in; for the grounding statistics (comm/grounding.h).
+  std::function<void(const scenarios::VectorEnv& env, const int64_t* discrete, int64_t components)> on_actions;
 };
 
 struct EvalResult {
@@ -54,7 +40,6 @@ struct EvalResult {
   double mean_kl = 0;  // bottleneck KL per agent-step over the evaluated episodes
   std::vector<std::pair<std::string, double>> metrics;  // the scenario's episode metrics, means
   std::vector<std::pair<std::string, double>> filter_stats;  // the filter's, over the whole evaluation
-  UtteranceCounts utterances;  // empty when the scenario has no utterances or no labels
 };
 
 // The policy's shape must match the scenario's (RuntimeError naming both otherwise).

@@ -298,6 +298,8 @@ const float* Workspace::Values(const Net& net, const float* next_obs, const floa
   return critic_.back().data();
 }
 
+// One function on purpose (about 120 lines): the backward pass retraces Act's forward pass layer by
+// layer in reverse, and reads as one derivation.
 Losses Workspace::Backward(const Net& net, const float* returns, const Coefficients& c) {
   const int R = R_, D = net.D, G = net.G, Z = net.Z, W = D + G;
   const float inv = 1.f / static_cast<float>(R);

@@ -114,7 +114,7 @@ struct CommOptions {
   // A2C only: Mordatch & Abbeel's auxiliary goal prediction. A linear head reads each received
   // message and predicts its speaker's private goal (the scenario's labels); the loss adds
   // predict_goal times its cross-entropy, computed on straight-through messages so that it also
-  // trains the speakers to name their goal (Trainer::SetGoalPrediction). 0 (default): off.
+  // trains the speakers to name their goal (comm/losses.h). 0 (default): off.
   double predict_goal = 0.0;
 };
 

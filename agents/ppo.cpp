@@ -28,6 +28,8 @@ PPO::PPO(scenarios::VectorEnv& env, Policy policy, const PPOOptions& options)
                                                                       : " samples"));
 }
 
+// Longer than about 80 lines on purpose: the whole algorithm, rollout to optimiser step, reads top
+// to bottom in one function (CleanRL's habit).
 UpdateStats PPO::Update() {
   using Clock = std::chrono::steady_clock;
   UpdateStats stats;

@@ -19,6 +19,8 @@ Reinforce::Reinforce(scenarios::VectorEnv& env, Policy policy, const ReinforceOp
       std::make_unique<torch::optim::Adam>(OptimizerParams(), torch::optim::AdamOptions(options.common.lr));
 }
 
+// Longer than about 80 lines on purpose: the whole algorithm, rollout to optimiser step, reads top
+// to bottom in one function (CleanRL's habit).
 UpdateStats Reinforce::Update() {
   using Clock = std::chrono::steady_clock;
   UpdateStats stats;

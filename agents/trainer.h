@@ -22,6 +22,7 @@
 #include "agents/goal_filter.h"
 #include "agents/goal_provider.h"
 #include "agents/policy.h"
+#include "agents/update_extension.h"
 
 namespace infobot::agents {
 
@@ -33,36 +34,15 @@ class Trainer : public Agent {
   Trainer(scenarios::VectorEnv& env, Policy policy, const CommonOptions& common);
 
   void SetBonus(std::shared_ptr<Bonus> bonus) { bonus_ = std::move(bonus); }
-  // A2C only (the other trainers reject a filter): see GoalFilter.
+  // A2C only (the other trainers refuse a filter): see GoalFilter.
   void SetGoalFilter(std::shared_ptr<GoalFilter> filter);
-  // Positive signalling (CommOptions::signal_coef) on the scenario's utterance component; A2C uses
-  // it. Ignored (0) when the agents do not speak.
-  void SetSignalling(double coef);
-  // CommOptions::differentiable: A2C builds straight-through messages (see StraightThrough).
-  // Throws a ConfigError when the scenario's goal channel is not exactly its message blocks.
-  void SetDifferentiableMessages(bool on);
-  // goal [T, N, G] with, for every message block that holds the one-hot symbol its speaker said on
-  // the step before (delivered, same episode), p - p.detach() added: the same values, with a
-  // gradient path into the speaker's utterance probabilities `utter_probs` [T, N, U] of that step.
-  // `said` [T, N]: the utterance each row chose. Rows are instance-major (instance * agents + agent).
-  torch::Tensor StraightThrough(const torch::Tensor& goal, const torch::Tensor& utter_probs, const torch::Tensor& said) const;
-  int utterance_component() const { return utterance_component_; }
-  // CommOptions::predict_goal (A2C): a linear head reads each received message block (V symbols)
-  // and predicts its speaker's labels (ScenarioInfo::label_names: the speaker's private goal, what
-  // its utterances should convey). The update adds `coef` times the head's cross-entropy, computed
-  // on straight-through messages (see StraightThrough), so the loss trains the head to read the
-  // symbols and, through the messages, the speakers to say symbols that name their goal: Mordatch &
-  // Abbeel's auxiliary goal prediction. The head is registered in the policy (saved with it; the
-  // acting network never reads it). Call before the first update. ConfigError when the scenario
-  // has no labels or its goal channel is not one message block per other agent.
-  void SetGoalPrediction(double coef);
-  bool predicts_goal() const { return !predictor_.is_empty(); }
-  // The head's mean cross-entropy (summed over labels) over the blocks of `goal` [T, N, G] that hold
-  // a symbol and whose speaker's label is defined; `labels` [T, N, L]: each row's labels at t.
-  // `accuracy` (optional): the fraction of those predictions that are right, over all labels.
-  torch::Tensor GoalPredictionLoss(const torch::Tensor& goal, const torch::Tensor& labels, double* accuracy) const;
-  // H(mean over rows of the utterance distribution) - mean over rows of its entropy: [] (scalar).
-  torch::Tensor UtteranceInformation(const ActionDistribution& dist) const;
+  // An extension of the update (comm/losses.h: the communication losses); A2C only (the other
+  // trainers refuse one), before the first update.
+  void SetExtension(std::shared_ptr<UpdateExtension> extension);
+  // Registers `head` in the policy under `name` (saved with it, trained by the optimiser; the
+  // acting network never reads it): an extension's own parameters. Before the first update.
+  void AddHead(const std::string& name, std::shared_ptr<torch::nn::Module> head);
+  const scenarios::ScenarioInfo& info() const { return env_.info(); }
   // Replaces the scenario's goal channel by the value-buffer goal, re-selected every
   // `refresh_every` updates from the states seen (the policy must use StateGoalShape()).
   void SetGoalProvider(std::shared_ptr<ValueBufferGoal> provider, int refresh_every = 10);
@@ -111,16 +91,8 @@ class Trainer : public Agent {
   at::Generator gen_;
   std::shared_ptr<Bonus> bonus_;
   std::shared_ptr<GoalFilter> filter_;
-  double signal_coef_ = 0;
-  int utterance_component_ = -1;
-  bool differentiable_ = false;
-  torch::Tensor block_speaker_;  // [A * (A - 1)]: the speaker of each listener's message block
-  // Checks that the goal channel is one block of V symbols per other agent with a shared utterance
-  // head and fills block_speaker_ (ConfigError at `option` otherwise).
-  void ResolveMessageBlocks(const std::string& option);
-  double predict_coef_ = 0;
-  torch::nn::Linear predictor_{nullptr};  // SetGoalPrediction's head: V -> sum of the label sizes
-  std::vector<int64_t> label_sizes_;
+  std::shared_ptr<UpdateExtension> extension_;
+  std::vector<std::string> heads_;  // AddHead's names, in the order added (checkpoint metadata)
   // The goal the policy acts on: the filter's output when there is one.
   torch::Tensor Filtered(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
                          bool count = true);

@@ -76,40 +76,29 @@ Json Experiment::RunConfig(uint64_t seed) const {
   return j;
 }
 
-Experiment LoadExperiment(const Json& doc) {
-  Experiment e;
-  ObjectReader top(doc, "");
-  e.name = top.RequiredString("name");
-  CheckName(e.name, "/name");
-  e.description = top.String("description", "");
-  e.variant = top.String("variant", e.variant);
-  CheckName(e.variant, "/variant");
+namespace {
 
-  const Json& scenario = top.Required("scenario");
-  e.scenario = scenarios::MakeScenario(scenario, "/scenario");
+// "budget": env steps and instances.
+void ReadBudget(ObjectReader& top, Experiment* e) {
+  const Json* budget = top.Optional("budget");
+  if (!budget) return;
+  ObjectReader b(*budget, "/budget");
+  e->num_envs = static_cast<int>(b.Int("num_envs", e->num_envs, 1, 4096));
+  e->env_steps = b.Int("env_steps", e->env_steps, 1, int64_t{1} << 40);
+  if (e->env_steps < e->num_envs)
+    throw ConfigError("/budget/env_steps", "must be at least num_envs (" + std::to_string(e->num_envs) +
+                                               ") so every instance takes a step, got " + std::to_string(e->env_steps));
+  b.Finish();
+}
 
-  if (const Json* agent = top.Optional("agent")) e.agent = agents::AgentConfig::FromJson(*agent, "/agent");
-  if (e.agent.comm.mode == "gate" && e.scenario->info().agents[0].message_blocks == 0)
-    throw ConfigError("/agent/comm/mode", "the gate withholds messages received on the goal channel, and " +
-                                              e.scenario->info().name +
-                                              "'s goal channel holds none (particle scenarios: \"message_channel\": \"goal\")");
-  if (const Json* budget = top.Optional("budget")) {
-    ObjectReader b(*budget, "/budget");
-    e.num_envs = static_cast<int>(b.Int("num_envs", e.num_envs, 1, 4096));
-    e.env_steps = b.Int("env_steps", e.env_steps, 1, int64_t{1} << 40);
-    if (e.env_steps < e.num_envs)
-      throw ConfigError("/budget/env_steps", "must be at least num_envs (" + std::to_string(e.num_envs) +
-                                                 ") so every instance takes a step, got " + std::to_string(e.env_steps));
-    b.Finish();
-  }
-  e.log_every = std::max<int64_t>(1, e.env_steps / 50);
-  e.checkpoint_every = std::max<int64_t>(1, e.env_steps / 5);
+// "evaluation": its schedule and the evaluation scenarios (the training one first, as "train").
+void ReadEvaluation(ObjectReader& top, Experiment* e) {
   Json eval_specs = Json::object();
   if (const Json* ev = top.Optional("evaluation")) {
     ObjectReader r(*ev, "/evaluation");
-    e.eval_every = r.Int("every", e.eval_every, 0, int64_t{1} << 40);
-    e.eval_episodes = static_cast<int>(r.Int("episodes", e.eval_episodes, 0, 1000000));
-    e.eval_greedy = r.Bool("greedy", e.eval_greedy);
+    e->eval_every = r.Int("every", e->eval_every, 0, int64_t{1} << 40);
+    e->eval_episodes = static_cast<int>(r.Int("episodes", e->eval_episodes, 0, 1000000));
+    e->eval_greedy = r.Bool("greedy", e->eval_greedy);
     if (const Json* sc = r.Optional("scenarios")) {
       if (!sc->is_object())
         throw ConfigError(r.PathOf("scenarios"), "expected an object of named scenarios ({\"test\": {\"params\": {...}}}), got " +
@@ -118,40 +107,35 @@ Experiment LoadExperiment(const Json& doc) {
     }
     r.Finish();
   }
-  if (e.evaluates()) e.eval_scenarios.push_back({"train", e.scenario});
+  if (e->evaluates()) e->eval_scenarios.push_back({"train", e->scenario});
   for (auto it = eval_specs.begin(); it != eval_specs.end(); ++it) {
     const std::string path = JoinPath("/evaluation/scenarios", it.key());
     CheckName(it.key(), path);
     if (it.key() == "train") throw ConfigError(path, "\"train\" is the training scenario, evaluated always; choose another name");
-    if (!e.evaluates()) throw ConfigError(path, "evaluation scenarios need \"episodes\" > 0");
-    e.eval_scenarios.push_back({it.key(), ReadEvalScenario(it.value(), path, e.scenario)});
+    if (!e->evaluates()) throw ConfigError(path, "evaluation scenarios need \"episodes\" > 0");
+    e->eval_scenarios.push_back({it.key(), ReadEvalScenario(it.value(), path, e->scenario)});
   }
+}
+
+// "log" and "checkpoint": env steps between metrics rows and between checkpoints.
+void ReadSchedules(ObjectReader& top, Experiment* e) {
+  e->log_every = std::max<int64_t>(1, e->env_steps / 50);
+  e->checkpoint_every = std::max<int64_t>(1, e->env_steps / 5);
   if (const Json* log = top.Optional("log")) {
     ObjectReader r(*log, "/log");
-    e.log_every = r.Int("every", e.log_every, 1, int64_t{1} << 40);
+    e->log_every = r.Int("every", e->log_every, 1, int64_t{1} << 40);
     r.Finish();
   }
   if (const Json* ck = top.Optional("checkpoint")) {
     ObjectReader r(*ck, "/checkpoint");
-    e.checkpoint_every = r.Int("every", e.checkpoint_every, 1, int64_t{1} << 40);
+    e->checkpoint_every = r.Int("every", e->checkpoint_every, 1, int64_t{1} << 40);
     r.Finish();
   }
-  if (const Json* seeds = top.Optional("seeds")) e.seeds = ReadSeeds(*seeds, "/seeds");
-  e.output = top.String("output", e.output);
-  if (e.output.empty()) throw ConfigError("/output", "must not be empty (a folder, e.g. \"runs\")");
-  if (const Json* ref = top.Optional("reference")) {
-    if (ref->is_array()) {
-      for (size_t i = 0; i < ref->size(); ++i) e.references.push_back(ReadReference((*ref)[i], JoinPath("/reference", i)));
-    } else {
-      e.references.push_back(ReadReference(*ref, "/reference"));
-    }
-  }
-  if (top.Has("variants"))
-    throw ConfigError("/variants", "variants are expanded by `infobot run` (LoadPlan); a single run's config has none");
-  top.Finish();
+}
 
-  Json& j = e.resolved;
-  j = Json::object();
+// The fully resolved config: every default filled in, itself a valid input.
+Json Resolved(const Experiment& e) {
+  Json j = Json::object();
   j["name"] = e.name;
   if (!e.description.empty()) j["description"] = e.description;
   j["variant"] = e.variant;
@@ -170,6 +154,42 @@ Experiment LoadExperiment(const Json& doc) {
   Json refs = Json::array();
   for (const auto& r : e.references) refs.push_back({{"metric", r.metric}, {"value", r.value}, {"source", r.source}});
   j["reference"] = refs;
+  return j;
+}
+
+}  // namespace
+
+Experiment LoadExperiment(const Json& doc) {
+  Experiment e;
+  ObjectReader top(doc, "");
+  e.name = top.RequiredString("name");
+  CheckName(e.name, "/name");
+  e.description = top.String("description", "");
+  e.variant = top.String("variant", e.variant);
+  CheckName(e.variant, "/variant");
+  e.scenario = scenarios::MakeScenario(top.Required("scenario"), "/scenario");
+  if (const Json* agent = top.Optional("agent")) e.agent = agents::AgentConfig::FromJson(*agent, "/agent");
+  if (e.agent.comm.mode == "gate" && e.scenario->info().agents[0].message_blocks == 0)
+    throw ConfigError("/agent/comm/mode", "the gate withholds messages received on the goal channel, and " +
+                                              e.scenario->info().name +
+                                              "'s goal channel holds none (particle scenarios: \"message_channel\": \"goal\")");
+  ReadBudget(top, &e);
+  ReadEvaluation(top, &e);
+  ReadSchedules(top, &e);
+  if (const Json* seeds = top.Optional("seeds")) e.seeds = ReadSeeds(*seeds, "/seeds");
+  e.output = top.String("output", e.output);
+  if (e.output.empty()) throw ConfigError("/output", "must not be empty (a folder, e.g. \"runs\")");
+  if (const Json* ref = top.Optional("reference")) {
+    if (ref->is_array()) {
+      for (size_t i = 0; i < ref->size(); ++i) e.references.push_back(ReadReference((*ref)[i], JoinPath("/reference", i)));
+    } else {
+      e.references.push_back(ReadReference(*ref, "/reference"));
+    }
+  }
+  if (top.Has("variants"))
+    throw ConfigError("/variants", "variants are expanded by `infobot run` (LoadPlan); a single run's config has none");
+  top.Finish();
+  e.resolved = Resolved(e);
   return e;
 }
 

@@ -16,10 +16,13 @@ namespace fs = std::filesystem;
 using scenarios::EnvIO;
 using scenarios::ScenarioInfo;
 
-RenderResult RenderEpisodes(const scenarios::ScenarioPtr& scenario, const RenderOptions& o) {
+namespace {
+
+// Refuses, before touching the output folder, a scenario that cannot draw itself; then creates the
+// folder and refuses an earlier render without --force. Returns the GIF's path.
+std::string PrepareRenderDir(const scenarios::ScenarioPtr& scenario, const RenderOptions& o) {
   const ScenarioInfo& info = scenario->info();
-  auto env = scenario->MakeEnv(SeedFor(o.seed, 0));
-  {  // Refuse before touching the output folder when the scenario cannot draw itself.
+  {
     auto probe = scenario->MakeEnv(SeedFor(o.seed, 0));
     std::vector<float> po(info.obs_size()), pg(info.goal_size()), pm(info.metric_names.size());
     EnvIO pio;
@@ -39,6 +42,16 @@ RenderResult RenderEpisodes(const scenarios::ScenarioPtr& scenario, const Render
   if (!o.force && fs::exists(gif_path))
     throw ConfigError("--out", "'" + o.out_dir + "' already holds a render (episode.gif); pass --force to overwrite it "
                                                  "or choose another --out");
+  return gif_path;
+}
+
+}  // namespace
+
+RenderResult RenderEpisodes(const scenarios::ScenarioPtr& scenario, const RenderOptions& o) {
+  const ScenarioInfo& info = scenario->info();
+  auto env = scenario->MakeEnv(SeedFor(o.seed, 0));
+  const std::string gif_path = PrepareRenderDir(scenario, o);
+  std::error_code ec;
 
   std::vector<float> obs(info.obs_size()), goal(info.goal_size()), reward(info.num_agents()),
       metrics(info.metric_names.size());

@@ -10,6 +10,7 @@
 #include "agents/trainer.h"
 #include "agents/trainer_registry.h"
 #include "comm/gate.h"
+#include "comm/losses.h"
 
 namespace infobot::runner {
 
@@ -42,9 +43,7 @@ std::unique_ptr<agents::Agent> MakeRunAgent(const Experiment& e, uint64_t seed, 
   if (!t) return agent;  // the loader refuses these settings for algorithms that do not learn
   const auto& c = e.agent.comm;
   if (c.mode == "gate") t->SetGoalFilter(std::make_shared<comm::MessageGate>(MessageBlocks(e.scenario), c.tau));
-  if (c.signal_coef > 0) t->SetSignalling(c.signal_coef);
-  if (c.differentiable) t->SetDifferentiableMessages(true);
-  if (c.predict_goal > 0) t->SetGoalPrediction(c.predict_goal);
+  t->SetExtension(comm::CommLosses::Make(*t, c));  // signalling, the differentiable channel, goal prediction
   const auto& b = e.agent.bonus;
   if (b.type == "count") t->SetBonus(std::make_shared<agents::CountBonus>(b.beta));
   if (b.type == "infobot")

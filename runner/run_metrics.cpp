@@ -23,7 +23,6 @@ void RunMetrics::Declare(Producers<Source>* list, std::string name, std::functio
 }
 
 RunMetrics::RunMetrics(const Experiment& e) {
-  using agents::EvalResult;
   using agents::UpdateStats;
   columns_ = {"step", "update", "wall_seconds", "sps"};
   Declare<UpdateStats>(&update_, "episodes", [](const UpdateStats& s) { return Json(s.episodes); });
@@ -49,23 +48,23 @@ RunMetrics::RunMetrics(const Experiment& e) {
   for (const auto& es : e.eval_scenarios) {
     const std::string p = "eval/" + es.label + "/";
     auto& list = eval_.emplace_back();
-    Declare<EvalResult>(&list, p + "return", [](const EvalResult& r) { return Json(r.mean_return); });
-    Declare<EvalResult>(&list, p + "length", [](const EvalResult& r) { return Json(r.mean_length); });
-    if (Learns(e)) Declare<EvalResult>(&list, p + "kl", [](const EvalResult& r) { return Json(r.mean_kl); });
+    Declare<EvalReport>(&list, p + "return", [](const EvalReport& r) { return Json(r.result.mean_return); });
+    Declare<EvalReport>(&list, p + "length", [](const EvalReport& r) { return Json(r.result.mean_length); });
+    if (Learns(e)) Declare<EvalReport>(&list, p + "kl", [](const EvalReport& r) { return Json(r.result.mean_kl); });
     if (MeasuresComm(e, es.scenario))
       for (const std::string n : {"comm_rate", "message_kl"})
-        Declare<EvalResult>(&list, p + n, [n](const EvalResult& r) { return Named(r.filter_stats, n); });
+        Declare<EvalReport>(&list, p + n, [n](const EvalReport& r) { return Named(r.result.filter_stats, n); });
     if (AnalysesUtterances(e, es.scenario)) {
-      Declare<EvalResult>(&list, p + "utterance_entropy",
-                          [](const EvalResult& r) { return r.utterances.empty() ? Json() : Json(r.utterances.Entropy()); });
+      Declare<EvalReport>(&list, p + "utterance_entropy",
+                          [](const EvalReport& r) { return r.utterances.empty() ? Json() : Json(r.utterances.Entropy()); });
       const auto& labels = es.scenario->info().label_names;
       for (size_t l = 0; l < labels.size(); ++l)
-        Declare<EvalResult>(&list, p + "mi_" + labels[l], [l](const EvalResult& r) {
+        Declare<EvalReport>(&list, p + "mi_" + labels[l], [l](const EvalReport& r) {
           return r.utterances.empty() ? Json() : Json(r.utterances.MutualInformation(l));
         });
     }
     for (const auto& m : es.scenario->info().metric_names)
-      Declare<EvalResult>(&list, p + m, [m](const EvalResult& r) { return Named(r.metrics, m); });
+      Declare<EvalReport>(&list, p + m, [m](const EvalReport& r) { return Named(r.result.metrics, m); });
   }
 }
 
@@ -73,8 +72,8 @@ void RunMetrics::FromUpdate(const agents::UpdateStats& stats, Json* row) const {
   for (const auto& [name, get] : update_) (*row)[name] = get(stats);
 }
 
-void RunMetrics::FromEval(size_t k, const agents::EvalResult& result, Json* row) const {
-  for (const auto& [name, get] : eval_[k]) (*row)[name] = get(result);
+void RunMetrics::FromEval(size_t k, const EvalReport& report, Json* row) const {
+  for (const auto& [name, get] : eval_[k]) (*row)[name] = get(report);
 }
 
 }  // namespace infobot::runner

@@ -15,10 +15,18 @@
 #include <vector>
 
 #include "agents/agent.h"
+#include "comm/grounding.h"
 #include "core/json_reader.h"
 #include "runner/experiment.h"
 
 namespace infobot::runner {
+
+// One evaluation scenario's outcome: the agent's result and the utterances counted during it
+// (empty where the scenario has no utterances or no labels).
+struct EvalReport {
+  agents::EvalResult result;
+  comm::UtteranceCounts utterances;
+};
 
 class RunMetrics {
  public:
@@ -28,7 +36,7 @@ class RunMetrics {
   // return before the first finished episode).
   void FromUpdate(const agents::UpdateStats& stats, Json* row) const;
   // Writes evaluation scenario k's columns (Experiment::eval_scenarios order).
-  void FromEval(size_t k, const agents::EvalResult& result, Json* row) const;
+  void FromEval(size_t k, const EvalReport& report, Json* row) const;
 
  private:
   template <class Source>
@@ -38,7 +46,7 @@ class RunMetrics {
 
   std::vector<std::string> columns_;
   Producers<agents::UpdateStats> update_;
-  std::vector<Producers<agents::EvalResult>> eval_;
+  std::vector<Producers<EvalReport>> eval_;
 };
 
 }  // namespace infobot::runner

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 
 #include "agents/threads.h"
 #include "core/error.h"
@@ -60,6 +61,13 @@ struct Checkpoints {
     const Json side = ParseJson(ReadFile(sidecar), sidecar);
     const int64_t keep = side.at("updates").get<int64_t>();
     *wall_before = side.at("wall_seconds").get<double>();
+    if (agent.updates() > keep) {
+      // Killed between the two writes: latest.pt is complete (written atomically) and its rows are in
+      // the metrics files; only the wall time of that point is lost, so the earlier one stands in.
+      std::cerr << "note: " << pt << " holds update " << agent.updates() << ", newer than " << sidecar << " (update "
+                << keep << "): continuing from the checkpoint, with the wall time of update " << keep << "\n";
+      return agent.updates();
+    }
     if (agent.updates() != keep)
       throw RuntimeError(sidecar + " says update " + std::to_string(keep) + " but " + pt + " holds update " +
                          std::to_string(agent.updates()) + "; start over with --force");
@@ -74,7 +82,15 @@ void EvaluateAll(const Experiment& e, uint64_t seed, const agents::Agent& agent,
   grounding->clear();
   for (size_t k = 0; k < e.eval_scenarios.size(); ++k) {
     const auto& es = e.eval_scenarios[k];
-    const agents::EvalResult r = agent.Evaluate(es.scenario, EvalOptionsFor(e, es.scenario, SeedFor(seed, 7000 + k)));
+    EvalReport r;
+    agents::EvalOptions o = EvalOptionsFor(e, es.scenario, SeedFor(seed, 7000 + k));
+    if (AnalysesUtterances(e, es.scenario)) {
+      r.utterances = comm::UtteranceCounts::For(es.scenario->info());
+      o.on_actions = [&r](const scenarios::VectorEnv& env, const int64_t* discrete, int64_t components) {
+        r.utterances.Count(env, discrete, components);
+      };
+    }
+    r.result = agent.Evaluate(es.scenario, o);
     metrics.FromEval(k, r, row);
     if (!r.utterances.empty())
       *grounding += "## " + es.label + " (" + es.scenario->info().name + ", " + std::to_string(e.eval_episodes) +

@@ -38,11 +38,12 @@ add_executable(infobot_agents_tests
   agents/trainer_test.cpp
   agents/algorithm_test.cpp
   agents/goal_provider_test.cpp
-  agents/evaluate_test.cpp
   agents/fast_mlp_test.cpp
   agents/fused_a2c_test.cpp
-  agents/comm_learning_test.cpp
   comm/gate_test.cpp
+  comm/losses_test.cpp
+  comm/grounding_test.cpp
+  comm/comm_learning_test.cpp
 )
 target_link_libraries(infobot_agents_tests PRIVATE infobot_agents infobot_comm infobot_flags Catch2::Catch2)
 target_precompile_headers(infobot_agents_tests REUSE_FROM infobot_agents)

@@ -246,6 +246,15 @@ TEST_CASE("fused A2C: a whole update moves the parameters as the LibTorch update
   }
 }
 
+namespace {
+// An update extension that adds nothing: its presence alone sends A2C to the LibTorch update.
+struct NoExtension : UpdateExtension {
+  bool NeedsLabels() const override { return false; }
+  void Prepare(PolicyImpl&, const Rollout&, PolicyOutput*) override {}
+  std::vector<LossTerm> Terms(const PolicyOutput&) override { return {}; }
+};
+}  // namespace
+
 TEST_CASE("fused A2C: taken only where it applies", "[fused]") {
   auto s = scenarios::MakeScenario("particles/reference");
   scenarios::VectorEnv env(s, 2, 1);
@@ -253,18 +262,12 @@ TEST_CASE("fused A2C: taken only where it applies", "[fused]") {
     Policy policy(testing::ShapeOf(env), NetworkOptions{});
     A2C a2c(env, policy, A2COptions{});
     CHECK(a2c.Fusable());
-    a2c.SetSignalling(0.1);
+    a2c.SetExtension(std::make_shared<NoExtension>());  // comm/'s losses, for one
     CHECK_FALSE(a2c.Fusable());
   }
   {
     Policy policy(testing::ShapeOf(env), NetworkOptions{}, /*kernels=*/false);  // agent.fast false
     A2C a2c(env, policy, A2COptions{});
-    CHECK_FALSE(a2c.Fusable());
-  }
-  {
-    Policy policy(testing::ShapeOf(env), NetworkOptions{});
-    A2C a2c(env, policy, A2COptions{});
-    a2c.SetGoalPrediction(1.0);
     CHECK_FALSE(a2c.Fusable());
   }
   {

@@ -48,6 +48,7 @@ TEST_CASE("a valid experiment resolves every default, and the resolved config is
         std::vector<uint64_t>{0, 1, 2});
 }
 
+// A table on purpose (over 100 lines of data): one bad file and its exact message per row.
 TEST_CASE("bad experiment files: one clear message each", "[experiment]") {
   const std::vector<std::pair<std::string, std::string>> table = {
       // 1. malformed JSON, with line and column

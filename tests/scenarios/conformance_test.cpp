@@ -65,6 +65,8 @@ uint64_t Rollout(const ScenarioPtr& s, int num_envs, uint64_t seed, int first_in
 
 }  // namespace
 
+// One case over every registered scenario on purpose (about 125 lines): each section is one rule of
+// the scenario API, run for every scenario.
 TEST_CASE("conformance: every registered scenario", "[conformance]") {
   const auto names = Registry::Get().Names();
   REQUIRE_FALSE(names.empty());

@@ -1,9 +1,10 @@
-// tests/agents/comm_learning_test.cpp — on particles/reference, where each agent's target is known
+// tests/comm/comm_learning_test.cpp — on particles/reference, where each agent's target is known
 // only to the other agent, a short seeded A2C run that may talk (with the auxiliary goal
 // prediction) ends much closer to its targets than the same run with every message withheld.
 #include <catch2/catch.hpp>
 
 #include "agents/a2c.h"
+#include "comm/losses.h"
 #include "tests/agents/learning_util.h"
 
 using namespace infobot;
@@ -27,7 +28,11 @@ double TrainReference(bool talk, int updates) {
   o.common.gamma = 0.9;
   o.common.lr = 2e-3;
   A2C a2c(env, policy, o);
-  if (talk) a2c.SetGoalPrediction(1.0);
+  if (talk) {
+    CommOptions c;
+    c.predict_goal = 1.0;
+    a2c.SetExtension(comm::CommLosses::Make(a2c, c));
+  }
   for (int u = 0; u < updates; ++u) a2c.Update();
   double sum = 0;
   for (const auto& e : a2c.episodes()) sum += e.metrics[0];  // final_distance

@@ -1,16 +1,17 @@
-// tests/agents/evaluate_test.cpp — the utterance statistics against hand-computed values, and an
+// tests/comm/grounding_test.cpp — the utterance statistics against hand-computed values, and an
 // evaluation of a mordatch policy that fills them from the scenario's labels.
 #include <catch2/catch.hpp>
 #include <cmath>
 
 #include "agents/env_tensors.h"
 #include "agents/evaluate.h"
+#include "comm/grounding.h"
 #include "scenarios/vector_env.h"
 
 using namespace infobot;
 
-TEST_CASE("utterance statistics: entropy, mutual information and grounding by hand", "[evaluate]") {
-  agents::UtteranceCounts u;
+TEST_CASE("utterance statistics: entropy, mutual information and grounding by hand", "[comm]") {
+  comm::UtteranceCounts u;
   u.label_names = {"colour"};
   u.label_values = {{"red", "blue"}};
   u.vocab = 2;
@@ -31,7 +32,7 @@ TEST_CASE("utterance statistics: entropy, mutual information and grounding by ha
   CHECK(u.MutualInformation(0) == Approx(hu - hu_given_v));
 }
 
-TEST_CASE("evaluation counts utterances against the speakers' goals (mordatch)", "[evaluate]") {
+TEST_CASE("evaluation counts utterances against the speakers' goals (mordatch)", "[comm]") {
   auto s = scenarios::MakeScenario("particles/mordatch");
   scenarios::VectorEnv env(s, 2, 0);
   torch::manual_seed(3);
@@ -40,8 +41,9 @@ TEST_CASE("evaluation counts utterances against the speakers' goals (mordatch)",
   o.episodes = 4;
   o.num_envs = 2;
   o.greedy = false;
-  const auto r = agents::Evaluate(policy, s, o);
-  const auto& u = r.utterances;
+  auto u = comm::UtteranceCounts::For(s->info());
+  o.on_actions = [&u](const scenarios::VectorEnv& e, const int64_t* d, int64_t k) { u.Count(e, d, k); };
+  agents::Evaluate(policy, s, o);
   REQUIRE_FALSE(u.empty());
   CHECK(u.vocab == 20);
   CHECK(u.label_names == std::vector<std::string>{"goal_type", "goal_colour", "goal_shape"});

@@ -1,0 +1,47 @@
+// agents/update_extension.h — the extension point through which comm/ adds losses to an on-policy
+// update (goal prediction, positive signalling, the differentiable channel: comm/losses.h)
+// without agents/ knowing about messages. A2C calls it; the other trainers refuse one.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "agents/pch.h"
+#include "agents/policy.h"
+
+namespace infobot::agents {
+
+// The rollout as the update's forward pass reads it (PolicyImpl::Sequence).
+struct Rollout {
+  torch::Tensor obs, goal;  // [T, N, obs...], [T, N, G]: the goal the policy acted on
+  torch::Tensor starts;     // [T, N]: 1 where an episode begins at t
+  torch::Tensor eps;        // [T, N, Z] the bottleneck noise, or undefined
+  torch::Tensor h0;         // [N, H] the recurrent state before the rollout, or undefined
+  torch::Tensor discrete;   // [T, N, K] the discrete actions taken
+  torch::Tensor labels;     // [T, N, L] the scenario's labels at each step (when NeedsLabels())
+};
+
+// A term the extension adds to the loss: loss + coef * value, in the order returned. The trainer
+// refuses a non-finite value naming `what`, and reports value under `stat` (when not empty).
+struct LossTerm {
+  std::string what;  // "the goal-prediction loss"
+  torch::Tensor value;
+  double coef = 0;
+  std::string stat;  // "goal_prediction"
+};
+
+class UpdateExtension {
+ public:
+  virtual ~UpdateExtension() = default;
+  virtual bool NeedsLabels() const = 0;
+  // After the update's forward pass `*out` over `rollout`: may replace *out by another pass (the
+  // differentiable channel reads straight-through messages).
+  virtual void Prepare(PolicyImpl& policy, const Rollout& rollout, PolicyOutput* out) = 0;
+  // The terms to add to the loss, given the pass the loss is computed on.
+  virtual std::vector<LossTerm> Terms(const PolicyOutput& out) = 0;
+  // Statistics of this update that are not loss terms (reported after the terms').
+  virtual std::vector<std::pair<std::string, double>> Stats() const { return {}; }
+};
+
+}  // namespace infobot::agents

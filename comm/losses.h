@@ -1,0 +1,73 @@
+// comm/losses.h — the communication losses of an A2C update, behind agents/update_extension.h:
+//
+//  - the differentiable channel (CommOptions::differentiable): the update's second pass reads
+//    straight-through messages, so listener losses reach the speakers' utterance heads of the step
+//    before (as a Gumbel-softmax straight-through channel or DIAL does);
+//  - Mordatch & Abbeel's auxiliary goal prediction (CommOptions::predict_goal): a linear head reads
+//    each received message block (V symbols) and predicts its speaker's labels
+//    (ScenarioInfo::label_names: the speaker's private goal, what its utterances should convey);
+//    the update adds `coef` times the head's cross-entropy on straight-through messages, so the
+//    loss trains the head to read the symbols and, through the messages, the speakers to say
+//    symbols that name their goal. The head is registered in the policy (saved with it; the acting
+//    network never reads it);
+//  - positive signalling (CommOptions::signal_coef, Eccles et al. 2019): minus `coef` times
+//    H(mean utterance distribution over the batch) - mean H(utterance distribution), an estimate
+//    of I(utterance; state).
+//
+// Rows are instance-major (instance * agents + agent).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "agents/options.h"
+#include "agents/trainer.h"
+#include "agents/update_extension.h"
+
+namespace infobot::comm {
+
+class CommLosses : public agents::UpdateExtension {
+ public:
+  // The losses `options` asks for on `trainer`'s scenario (nullptr when it asks for none); call
+  // before the first update. ConfigError by path when the scenario cannot carry them: goal
+  // prediction needs labels, both it and the differentiable channel need one message block per
+  // other agent and a shared utterance head. Signalling is ignored (0) when the agents do not speak.
+  static std::shared_ptr<CommLosses> Make(agents::Trainer& trainer, const agents::CommOptions& options);
+
+  bool NeedsLabels() const override { return predict_coef_ > 0; }
+  void Prepare(agents::PolicyImpl& policy, const agents::Rollout& rollout, agents::PolicyOutput* out) override;
+  std::vector<agents::LossTerm> Terms(const agents::PolicyOutput& out) override;
+  // goal_accuracy, with goal prediction on.
+  std::vector<std::pair<std::string, double>> Stats() const override;
+
+  // goal [T, N, G] with, for every message block that holds the one-hot symbol its speaker said on
+  // the step before (delivered, same episode), p - p.detach() added: the same values, with a
+  // gradient path into the speaker's utterance probabilities `utter_probs` [T, N, U] of that step.
+  // `said` [T, N]: the utterance each row chose.
+  torch::Tensor StraightThrough(const torch::Tensor& goal, const torch::Tensor& utter_probs,
+                                const torch::Tensor& said) const;
+  // The head's mean cross-entropy (summed over labels) over the blocks of `goal` [T, N, G] that hold
+  // a symbol and whose speaker's label is defined; `labels` [T, N, L]: each row's labels at t.
+  // `accuracy` (optional): the fraction of those predictions that are right, over all labels.
+  torch::Tensor GoalPredictionLoss(const torch::Tensor& goal, const torch::Tensor& labels, double* accuracy) const;
+  // H(mean over rows of the utterance distribution) - mean over rows of its entropy: [] (scalar).
+  torch::Tensor UtteranceInformation(const agents::ActionDistribution& dist) const;
+
+ private:
+  explicit CommLosses(const scenarios::ScenarioInfo& info) : info_(info) {}
+  // Checks that the goal channel is one block of V symbols per other agent with a shared utterance
+  // head and fills block_speaker_ (ConfigError at `option` otherwise).
+  void ResolveMessageBlocks(const std::string& option);
+
+  const scenarios::ScenarioInfo& info_;
+  int utterance_component_ = -1;  // the shared utterance head's action component (-1: none)
+  double signal_coef_ = 0, predict_coef_ = 0;
+  bool differentiable_ = false;
+  torch::Tensor block_speaker_;  // [A * (A - 1)]: the speaker of each listener's message block
+  torch::nn::Linear predictor_{nullptr};  // the goal-prediction head: V -> sum of the label sizes
+  std::vector<int64_t> label_sizes_;
+  torch::Tensor prediction_loss_;  // Prepare's, for Terms
+  double accuracy_ = 0;
+};
+
+}  // namespace infobot::comm

@@ -1,0 +1,168 @@
+// tests/comm/losses_test.cpp — the communication losses (comm/losses.h): positive signalling's
+// information estimate, the straight-through channel's values and gradient paths, goal
+// prediction's cross-entropy and its head in checkpoints.
+#include "comm/losses.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+
+#include "agents/a2c.h"
+#include "tests/agents/learning_util.h"
+
+using namespace infobot;
+using namespace infobot::agents;
+using infobot::comm::CommLosses;
+
+namespace {
+CommOptions Signal(double coef) {
+  CommOptions o;
+  o.signal_coef = coef;
+  return o;
+}
+CommOptions Differentiable() {
+  CommOptions o;
+  o.differentiable = true;
+  return o;
+}
+CommOptions Predict(double coef) {
+  CommOptions o;
+  o.predict_goal = coef;
+  return o;
+}
+// The losses `options` asks for, attached to the trainer as the runner attaches them.
+std::shared_ptr<CommLosses> Attach(Trainer& trainer, const CommOptions& options) {
+  auto losses = CommLosses::Make(trainer, options);
+  trainer.SetExtension(losses);
+  return losses;
+}
+std::string Tmp(const std::string& name) { return "losses_test_" + name; }
+}  // namespace
+
+TEST_CASE("positive signalling: the utterance information is H(mean p) - mean H(p)", "[comm]") {
+  auto s = scenarios::MakeScenario("particles/reference");
+  scenarios::VectorEnv env(s, 2, 0);
+  torch::manual_seed(0);
+  Policy policy(testing::ShapeOf(env), NetworkOptions{});
+  A2COptions o;
+  A2C a2c(env, policy, o);
+  const auto losses = Attach(a2c, Signal(0.1));
+  const int V = static_cast<int>(s->info().agents[0].discrete_actions.nvec()[1]);  // [move, utterance]
+  auto dist = [&](const torch::Tensor& utter_logits) {
+    const int64_t n = utter_logits.size(0);
+    return ActionDistribution({5, V}, torch::cat({torch::zeros({n, 5}), utter_logits}, 1), torch::Tensor(),
+                              torch::Tensor());
+  };
+  // Every row the same distribution: no information, whatever its entropy.
+  CHECK(losses->UtteranceInformation(dist(torch::randn({1, V}).repeat({6, 1}))).item<double>() == Approx(0).margin(1e-5));
+  // Three rows each certain of a different symbol: log 3 nats.
+  auto certain = torch::full({3, V}, -30.f);
+  for (int r = 0; r < 3; ++r) certain[r][r] = 30.f;
+  CHECK(losses->UtteranceInformation(dist(certain)).item<double>() == Approx(std::log(3.0)).margin(1e-4));
+  // A run step with signalling reports the statistic.
+  const auto st = a2c.Update();
+  bool found = false;
+  for (const auto& [name, v] : st.filter_stats) found |= name == "utterance_info" && std::isfinite(v) && v >= -1e-6;
+  CHECK(found);
+}
+
+TEST_CASE("differentiable messages: straight-through values, gradients into the speaker's step before", "[comm]") {
+  auto s = scenarios::MakeScenario("particles/reference");  // 2 agents, vocab 10, messages on the goal channel
+  scenarios::VectorEnv env(s, 1, 0);
+  torch::manual_seed(0);
+  Policy policy(testing::ShapeOf(env), NetworkOptions{});
+  A2C a2c(env, policy, A2COptions{});
+  const auto losses = Attach(a2c, Differentiable());
+  const int V = 10, T = 3, N = 2;  // one instance, rows = its two agents
+  // Agent 0 says 3 at t = 0 and agent 1 says 7; at t = 1 each hears the other's symbol; at t = 2
+  // agent 0's message did not arrive (withheld or a new episode).
+  auto said = torch::tensor({{3, 7}, {1, 2}, {4, 5}}, torch::kInt64);
+  auto goal = torch::zeros({T, N, V});
+  goal[1][1][3] = 1;  // listener 1 hears speaker 0's symbol of t = 0
+  goal[1][0][7] = 1;  // listener 0 hears speaker 1's symbol of t = 0
+  goal[2][0][2] = 1;  // listener 0 hears speaker 1's symbol of t = 1; listener 1 hears nothing
+  auto probs = torch::softmax(torch::randn({T, N, V}), -1).requires_grad_(true);
+  const auto out = losses->StraightThrough(goal, probs, said);
+  CHECK(torch::allclose(out, goal));  // the listeners read exactly what was delivered
+  // The gradient of listener 1's block at t = 1 reaches speaker 0's probabilities at t = 0, and
+  // no delivered-nothing block passes any.
+  out[1][1].sum().backward({}, /*retain_graph=*/true);
+  CHECK(probs.grad()[0][0].abs().sum().item<float>() > 0.5f);
+  CHECK(probs.grad()[0][1].abs().sum().item<float>() == 0.f);
+  CHECK(probs.grad()[1].abs().sum().item<float>() == 0.f);
+  probs.grad().zero_();
+  out[2][1].sum().backward();  // listener 1 at t = 2 heard nothing
+  CHECK(probs.grad().abs().sum().item<float>() == 0.f);
+  // A scenario without message blocks on the goal channel is refused by name.
+  auto t = scenarios::MakeScenario("gridworld/tmaze");
+  scenarios::VectorEnv tenv(t, 1, 0);
+  Policy tp(testing::ShapeOf(tenv), NetworkOptions{});
+  A2C ta(tenv, tp, A2COptions{});
+  CHECK_THROWS_WITH(Attach(ta, Differentiable()), Catch::Contains("/agent/comm/differentiable"));
+}
+
+TEST_CASE("goal prediction: cross-entropy over delivered blocks, gradients into the speakers", "[comm]") {
+  auto s = scenarios::MakeScenario("particles/reference");  // labels: the target the other must reach (3 values)
+  scenarios::VectorEnv env(s, 1, 0);
+  torch::manual_seed(0);
+  Policy policy(testing::ShapeOf(env), NetworkOptions{});
+  A2C a2c(env, policy, A2COptions{});
+  const int64_t before = static_cast<int64_t>(policy->parameters().size());
+  const auto losses = Attach(a2c, Predict(1.0));
+  REQUIRE(losses);
+  CHECK(static_cast<int64_t>(policy->parameters().size()) == before + 2);  // the head's weight and bias
+  const int V = 10, T = 2, N = 2;
+  auto said = torch::tensor({{3, 7}, {1, 2}}, torch::kInt64);
+  auto goal = torch::zeros({T, N, V});
+  goal[1][1][3] = 1;  // listener 1 hears speaker 0's symbol 3; listener 0 hears nothing at t = 1
+  goal[0][0][5] = 1;  // at t = 0 listener 0 hears symbol 5 (spoken before this rollout: no gradient path)
+  // Labels per row at t: speaker 0's label is 2, speaker 1's is 0 (row 1's label at t = 0 is undefined).
+  auto labels = torch::tensor({{{2}, {-1}}, {{2}, {0}}}, torch::kInt64);
+  auto probs = torch::softmax(torch::randn({T, N, V}), -1).requires_grad_(true);
+  const auto st = losses->StraightThrough(goal, probs, said);
+  double accuracy = -1;
+  const auto loss = losses->GoalPredictionLoss(st, labels, &accuracy);
+  // Only one block counts: listener 1's at t = 1 (speaker 0, label 2). Listener 0's block at t = 0
+  // holds a symbol but its speaker's label is -1; the other blocks are empty.
+  auto head = policy->named_children();
+  torch::nn::Linear lin{nullptr};
+  for (const auto& c : head)
+    if (c.key() == "goal_predictor") lin = torch::nn::Linear(std::dynamic_pointer_cast<torch::nn::LinearImpl>(c.value()));
+  REQUIRE(!lin.is_empty());
+  const auto logits = lin->forward(goal[1][1]);
+  const double want = -torch::log_softmax(logits, -1)[2].item<double>();
+  CHECK(loss.item<double>() == Approx(want).epsilon(1e-5));
+  CHECK(accuracy == (logits.argmax().item<int64_t>() == 2 ? 1.0 : 0.0));
+  // The loss reaches speaker 0's utterance probabilities at t = 0 only.
+  loss.backward();
+  CHECK(probs.grad()[0][0].abs().sum().item<float>() > 0.f);
+  CHECK(probs.grad()[0][1].abs().sum().item<float>() == 0.f);
+  CHECK(probs.grad()[1].abs().sum().item<float>() == 0.f);
+  // An update reports the head's loss and accuracy.
+  const auto stats = a2c.Update();
+  int found = 0;
+  for (const auto& [name, v] : stats.filter_stats) found += (name == "goal_prediction" || name == "goal_accuracy") && std::isfinite(v);
+  CHECK(found == 2);
+  // The head is saved with the checkpoint; a run without it refuses that checkpoint, by name.
+  const std::string path = Tmp("predictor.pt");
+  a2c.SaveCheckpoint(path);
+  {
+    scenarios::VectorEnv env2(s, 1, 0);
+    Policy p2(testing::ShapeOf(env2), NetworkOptions{});
+    A2C b(env2, p2, A2COptions{});
+    CHECK_THROWS_WITH(b.LoadCheckpoint(path), Catch::Contains("goal_predictor"));
+    scenarios::VectorEnv env3(s, 1, 0);
+    Policy p3(testing::ShapeOf(env3), NetworkOptions{});
+    A2C c(env3, p3, A2COptions{});
+    Attach(c, Predict(1.0));
+    c.LoadCheckpoint(path);
+    CHECK(c.Update().policy_loss == a2c.Update().policy_loss);  // the same next update
+  }
+  std::remove(path.c_str());
+  // A scenario without labels is refused by name.
+  auto t = scenarios::MakeScenario("gridworld/tmaze");
+  scenarios::VectorEnv tenv(t, 1, 0);
+  Policy tp(testing::ShapeOf(tenv), NetworkOptions{});
+  A2C ta(tenv, tp, A2COptions{});
+  CHECK_THROWS_WITH(Attach(ta, Predict(1.0)), Catch::Contains("/agent/comm/predict_goal"));
+}
