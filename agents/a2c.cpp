@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "agents/fast_mlp.h"
 #include "agents/trainer_registry.h"
 
 namespace infobot::agents {

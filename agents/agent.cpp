@@ -3,18 +3,21 @@
 
 namespace infobot::agents {
 
-void AddWindowMeans(const std::deque<EpisodeRecord>& window, const std::vector<std::string>& names, UpdateStats* s) {
-  if (window.empty()) return;
+WindowMeans Means(const std::deque<EpisodeRecord>& window, const std::vector<std::string>& names) {
+  WindowMeans w;
+  if (window.empty()) return w;
+  w.empty = false;
   std::vector<double> m(names.size(), 0.0);
   for (const auto& e : window) {
-    s->mean_return += e.ret;
-    s->mean_length += e.length;
+    w.ret += e.ret;
+    w.length += e.length;
     for (size_t k = 0; k < names.size(); ++k) m[k] += e.metrics[k];
   }
   const double n = static_cast<double>(window.size());
-  s->mean_return /= n;
-  s->mean_length /= n;
-  for (size_t k = 0; k < names.size(); ++k) s->episode_metrics.emplace_back(names[k], m[k] / n);
+  w.ret /= n;
+  w.length /= n;
+  for (size_t k = 0; k < names.size(); ++k) w.metrics.emplace_back(names[k], m[k] / n);
+  return w;
 }
 
 }  // namespace infobot::agents

@@ -20,8 +20,6 @@ struct UpdateStats {
   int64_t update = 0;
   int64_t env_steps = 0;
   double policy_loss = 0, value_loss = 0, entropy = 0, kl = 0, bonus = 0;
-  double mean_return = 0, mean_length = 0;  // over the last episode_window episodes
-  std::vector<std::pair<std::string, double>> episode_metrics;  // window means, e.g. success
   // Named statistics of the goal filter (comm_rate, message_kl) and of the communication losses
   // (utterance_info: the positive-signalling estimate of I(utterance; state), nats; goal_prediction
   // and goal_accuracy: the auxiliary head's cross-entropy and accuracy).
@@ -30,10 +28,14 @@ struct UpdateStats {
   double seconds_env = 0, seconds_forward = 0, seconds_backward = 0;  // this update's split
 };
 
-// Fills s->mean_return, mean_length and episode_metrics with the means over `window` (left as
-// they are when it is empty).
-void AddWindowMeans(const std::deque<EpisodeRecord>& window, const std::vector<std::string>& metric_names,
-                    UpdateStats* s);
+// The means over an episode window (Agent::episodes()): computed where they are reported (the run
+// loop's log points), not at every update.
+struct WindowMeans {
+  bool empty = true;  // no episode finished yet
+  double ret = 0, length = 0;
+  std::vector<std::pair<std::string, double>> metrics;  // the scenario's episode metrics, e.g. success
+};
+WindowMeans Means(const std::deque<EpisodeRecord>& window, const std::vector<std::string>& metric_names);
 
 class Agent {
  public:
@@ -44,6 +46,8 @@ class Agent {
   virtual UpdateStats Update() = 0;
   virtual int64_t env_steps() const = 0;
   virtual int64_t updates() const = 0;
+  // The last finished episodes (the algorithm's episode window, oldest first).
+  virtual const std::deque<EpisodeRecord>& episodes() const = 0;
   // Atomic (temporary file + rename); a loaded checkpoint continues with the exact same next
   // update. A corrupt file, or one of another algorithm, network or scenario, is a RuntimeError.
   virtual void SaveCheckpoint(const std::string& path) const = 0;

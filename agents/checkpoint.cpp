@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iostream>
 
 #include "agents/trainer.h"
 #include "core/error.h"
@@ -38,6 +39,25 @@ Json Trainer::Metadata() const {
               {"shape", policy_->shape().ToJson()},
               {"heads", heads_},
               {"bonus", bonus_ ? bonus_->name() : "none"}};
+}
+
+void WriteEnvState(torch::serialize::OutputArchive& archive, const scenarios::VectorEnv& env) {
+  const auto state = env.SaveState();
+  archive.write("env_state", torch::from_blob(const_cast<uint8_t*>(state.data()), {static_cast<int64_t>(state.size())},
+                                              torch::kUInt8)
+                                 .clone());
+}
+
+void ReadEnvState(torch::serialize::InputArchive& archive, scenarios::VectorEnv& env) {
+  const auto t = ReadTensor(archive, "env_state");
+  std::vector<uint8_t> bytes(t.data_ptr<uint8_t>(), t.data_ptr<uint8_t>() + t.numel());
+  env.LoadState(bytes);
+}
+
+torch::Tensor ReadTensor(torch::serialize::InputArchive& archive, const std::string& key) {
+  torch::Tensor x;
+  archive.read(key, x);
+  return x;
 }
 
 torch::Tensor PackEpisodes(const std::deque<EpisodeRecord>& log) {
@@ -101,10 +121,7 @@ void Trainer::SaveCheckpoint(const std::string& path) const {
   optimizer_->save(opt);
   archive.write("optimizer", opt);
   archive.write("generator", gen_.get_state());
-  const auto env_state = env_.SaveState();
-  archive.write("env_state", torch::from_blob(const_cast<uint8_t*>(env_state.data()),
-                                              {static_cast<int64_t>(env_state.size())}, torch::kUInt8)
-                                 .clone());
+  WriteEnvState(archive, env_);
   archive.write("counters", torch::tensor({env_steps_, updates_, episodes_}, torch::kInt64));
   archive.write("obs", obs_);
   archive.write("goal", goal_);
@@ -124,6 +141,13 @@ void Trainer::LoadCheckpoint(const std::string& path) {
   // Keys added to the format later read as their "absent" value in older files; those files named
   // their one possible head with a flag.
   if (!meta.contains("heads") && meta.value("goal_predictor", false)) meta["heads"] = {"goal_predictor"};
+  // Files from before the bonus state was saved hold none: such a run continues with fresh counts.
+  const bool bonus_state = meta.contains("bonus");
+  if (!bonus_state && bonus_) {
+    meta["bonus"] = bonus_->name();
+    std::cerr << "note: checkpoint " << path << " predates saved bonus state; the " << bonus_->name()
+              << " bonus continues with fresh visit counts, so this run does not continue the exact trajectory\n";
+  }
   CheckMetadata(path, meta, Metadata(), {"format", "algorithm", "scenario", "num_envs", "network", "shape", "heads", "bonus"},
                 {{"heads", Json::array()}, {"bonus", "none"}});
   try {
@@ -133,17 +157,9 @@ void Trainer::LoadCheckpoint(const std::string& path) {
     FlattenParameters();  // loading gave the parameters new storage: point them back into the buffer
     archive.read("optimizer", opt);
     optimizer_->load(opt);
-    // InputArchive::read into a defined tensor calls set_(), which needs the same dtype: read
-    // every entry into a fresh tensor.
-    auto fresh = [&](const char* key) {
-      torch::Tensor x;
-      archive.read(key, x);
-      return x;
-    };
+    auto fresh = [&](const char* key) { return ReadTensor(archive, key); };
     gen_.set_state(fresh("generator"));
-    const auto env_state = fresh("env_state");
-    std::vector<uint8_t> bytes(env_state.data_ptr<uint8_t>(), env_state.data_ptr<uint8_t>() + env_state.numel());
-    env_.LoadState(bytes);
+    ReadEnvState(archive, env_);
     const auto counters = fresh("counters");
     env_steps_ = counters[0].item<int64_t>();
     updates_ = counters[1].item<int64_t>();
@@ -152,7 +168,7 @@ void Trainer::LoadCheckpoint(const std::string& path) {
     goal_ = fresh("goal");
     if (hidden_.defined()) hidden_ = fresh("hidden");
     episode_log_ = UnpackEpisodes(fresh("episodes"), env_.info().metric_names.size());
-    if (bonus_) {
+    if (bonus_ && bonus_state) {
       torch::serialize::InputArchive b;
       archive.read("bonus", b);
       bonus_->Load(b);

@@ -38,6 +38,12 @@ void SaveArchiveAtomic(torch::serialize::OutputArchive& archive, const std::stri
 // older file reads as its value in `absent`, else as missing);
 void CheckMetadata(const std::string& path, const Json& meta, const Json& want, const std::vector<std::string>& keys,
                    const Json& absent = Json::object());
+// the environments' state (Env::SaveState of every instance) as a uint8 entry "env_state", and back;
+void WriteEnvState(torch::serialize::OutputArchive& archive, const scenarios::VectorEnv& env);
+void ReadEnvState(torch::serialize::InputArchive& archive, scenarios::VectorEnv& env);
+// an entry read into a fresh tensor (InputArchive::read into a defined tensor calls set_(), which
+// needs the same dtype);
+torch::Tensor ReadTensor(torch::serialize::InputArchive& archive, const std::string& key);
 // the episode window as one float tensor, (return, length, metrics...) per episode, and back.
 torch::Tensor PackEpisodes(const std::deque<EpisodeRecord>& window);
 std::deque<EpisodeRecord> UnpackEpisodes(const torch::Tensor& packed, size_t metrics);

@@ -86,18 +86,22 @@ void EnvTensors::WriteActions(const torch::Tensor& discrete, const torch::Tensor
   }
 }
 
-void EnvTensors::CollectEpisodes(std::deque<EpisodeRecord>* log, size_t window, int64_t* count) const {
-  const size_t M = env_.info().metric_names.size();
-  for (int i = 0; i < env_.num_envs(); ++i) {
-    if (!env_.episode_done()[i]) continue;
+void CollectEpisodes(const scenarios::VectorEnv& env, std::deque<EpisodeRecord>* log, size_t window, int64_t* count) {
+  const size_t M = env.info().metric_names.size();
+  for (int i = 0; i < env.num_envs(); ++i) {
+    if (!env.episode_done()[i]) continue;
     EpisodeRecord r;
-    r.ret = env_.episode_return()[i];
-    r.length = env_.episode_length()[i];
-    r.metrics.assign(env_.episode_metrics() + i * M, env_.episode_metrics() + (i + 1) * M);
+    r.ret = env.episode_return()[i];
+    r.length = env.episode_length()[i];
+    r.metrics.assign(env.episode_metrics() + i * M, env.episode_metrics() + (i + 1) * M);
     log->push_back(std::move(r));
     if (log->size() > window) log->pop_front();
     ++*count;
   }
+}
+
+void EnvTensors::CollectEpisodes(std::deque<EpisodeRecord>* log, size_t window, int64_t* count) const {
+  agents::CollectEpisodes(env_, log, window, count);
 }
 
 }  // namespace infobot::agents

@@ -23,6 +23,10 @@ struct EpisodeRecord {
   std::vector<float> metrics;
 };
 
+// Appends the episodes that ended on `env`'s last step to `log`, keeping its last `window`;
+// `count` counts every finished episode.
+void CollectEpisodes(const scenarios::VectorEnv& env, std::deque<EpisodeRecord>* log, size_t window, int64_t* count);
+
 // Tensors <-> VectorEnv buffers, rows = instance-major, agent-minor.
 class EnvTensors {
  public:

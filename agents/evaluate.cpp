@@ -2,10 +2,8 @@
 #include "agents/evaluate.h"
 
 #include <algorithm>
-#include <cmath>
-#include <cstdio>
 
-#include "agents/trainer.h"
+#include "agents/env_tensors.h"
 #include "core/error.h"
 #include "scenarios/vector_env.h"
 
@@ -23,7 +21,7 @@ EvalResult Evaluate(Policy policy, const scenarios::ScenarioPtr& scenario, const
   at::Generator gen = at::detail::createCPUGenerator(SeedFor(o.seed, 77));
   const int rows = io.rows(), agents = env.info().num_agents();
   const size_t M = env.info().metric_names.size();
-  if (o.withhold_messages) std::fill(env.delivery(), env.delivery() + static_cast<size_t>(B) * agents * agents, 0);
+  if (o.withhold_messages) env.WithholdMessages();
   env.Reset();
   torch::Tensor hidden;
   if (policy->recurrent()) hidden = torch::zeros({rows, policy->hidden_size()});

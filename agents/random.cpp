@@ -19,22 +19,11 @@ UpdateStats RandomAgent::Update() {
   policy_.Act(env_);
   env_.Step();
   env_steps_ += env_.num_envs();
-  const size_t M = env_.info().metric_names.size();
-  for (int i = 0; i < env_.num_envs(); ++i) {
-    if (!env_.episode_done()[i]) continue;
-    EpisodeRecord r;
-    r.ret = env_.episode_return()[i];
-    r.length = env_.episode_length()[i];
-    r.metrics.assign(env_.episode_metrics() + i * M, env_.episode_metrics() + (i + 1) * M);
-    episode_log_.push_back(std::move(r));
-    if (episode_log_.size() > kWindow) episode_log_.pop_front();
-    ++episodes_;
-  }
+  CollectEpisodes(env_, &episode_log_, kWindow, &episodes_);
   UpdateStats s;
   s.update = ++updates_;
   s.env_steps = env_steps_;
   s.episodes = episodes_;
-  AddWindowMeans(episode_log_, env_.info().metric_names, &s);
   return s;
 }
 
@@ -53,10 +42,7 @@ void RandomAgent::SaveCheckpoint(const std::string& path) const {
   auto gen = torch::empty({4}, torch::kInt64);
   std::memcpy(gen.data_ptr<int64_t>(), state, sizeof state);
   archive.write("generator", gen);
-  const auto env_state = env_.SaveState();
-  archive.write("env_state", torch::from_blob(const_cast<uint8_t*>(env_state.data()),
-                                              {static_cast<int64_t>(env_state.size())}, torch::kUInt8)
-                                 .clone());
+  WriteEnvState(archive, env_);
   archive.write("counters", torch::tensor({env_steps_, updates_, episodes_}, torch::kInt64));
   archive.write("episodes", PackEpisodes(episode_log_));
   SaveArchiveAtomic(archive, path);
@@ -67,20 +53,14 @@ void RandomAgent::LoadCheckpoint(const std::string& path) {
   CheckMetadata(path, OpenCheckpoint(path, "checkpoint", &archive), Metadata(),
                 {"format", "algorithm", "scenario", "num_envs"});
   try {
-    auto fresh = [&](const char* key) {
-      torch::Tensor x;
-      archive.read(key, x);
-      return x;
-    };
+    auto fresh = [&](const char* key) { return ReadTensor(archive, key); };
     const auto gen = fresh("generator");
     if (gen.scalar_type() != torch::kInt64 || gen.numel() != 4)
       throw RuntimeError("checkpoint " + path + " holds a malformed generator state");
     uint64_t state[4];
     std::memcpy(state, gen.data_ptr<int64_t>(), sizeof state);
     policy_.SetState(state);
-    const auto env_state = fresh("env_state");
-    std::vector<uint8_t> bytes(env_state.data_ptr<uint8_t>(), env_state.data_ptr<uint8_t>() + env_state.numel());
-    env_.LoadState(bytes);
+    ReadEnvState(archive, env_);
     const auto counters = fresh("counters");
     env_steps_ = counters[0].item<int64_t>();
     updates_ = counters[1].item<int64_t>();
@@ -96,10 +76,7 @@ EvalResult RandomAgent::Evaluate(const scenarios::ScenarioPtr& s, const EvalOpti
   EvalResult out;
   if (B <= 0) return out;
   scenarios::VectorEnv env(s, B, options.seed, 1000000);
-  if (options.withhold_messages) {
-    const size_t a = static_cast<size_t>(s->info().num_agents());
-    std::fill(env.delivery(), env.delivery() + static_cast<size_t>(B) * a * a, 0);
-  }
+  if (options.withhold_messages) env.WithholdMessages();
   scenarios::RandomPolicy policy(s->info(), SeedFor(options.seed, 77));
   const size_t M = s->info().metric_names.size();
   std::vector<double> sums(M, 0.0);

@@ -20,6 +20,7 @@ class RandomAgent : public Agent {
   UpdateStats Update() override;
   int64_t env_steps() const override { return env_steps_; }
   int64_t updates() const override { return updates_; }
+  const std::deque<EpisodeRecord>& episodes() const override { return episode_log_; }
   void SaveCheckpoint(const std::string& path) const override;
   void LoadCheckpoint(const std::string& path) override;
   // options.episodes episodes on instances seeded apart (1,000,000 + i), actions from a generator

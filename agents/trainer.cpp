@@ -2,8 +2,6 @@
 #include "agents/trainer.h"
 
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <sstream>
 
 #include "core/error.h"
@@ -143,7 +141,6 @@ UpdateStats Trainer::Finish(UpdateStats s) {
   s.update = ++updates_;
   s.env_steps = env_steps_;
   s.episodes = episodes_;
-  AddWindowMeans(episode_log_, env_.info().metric_names, &s);
   return s;
 }
 

@@ -49,7 +49,7 @@ class Trainer : public Agent {
   Policy policy() const { return policy_; }
   int64_t env_steps() const override { return env_steps_; }
   int64_t updates() const override { return updates_; }
-  const std::deque<EpisodeRecord>& episodes() const { return episode_log_; }
+  const std::deque<EpisodeRecord>& episodes() const override { return episode_log_; }
 
   // Atomic (temporary file + rename). Holds the network, optimiser, generator, counters, the
   // environments' state and the bonus's, so a loaded checkpoint continues with the exact same next
@@ -72,10 +72,10 @@ class Trainer : public Agent {
   void CheckFinite(const torch::Tensor& value, const char* term) const;
   // Clips gradients, checks them, steps the optimiser.
   void Step(torch::Tensor loss);
-  torch::Tensor Noise(int64_t rows);
+  torch::Tensor Noise(int64_t rows);  // bottleneck noise [rows, z] (undefined without a bottleneck)
   // Samples actions after checking the distribution is finite (a NaN policy names itself).
-  void Sample(const PolicyOutput& out, torch::Tensor* discrete, torch::Tensor* continuous);  // bottleneck noise [rows, z] (undefined without a bottleneck)
-  UpdateStats Finish(UpdateStats s);  // fills counters and episode-window means
+  void Sample(const PolicyOutput& out, torch::Tensor* discrete, torch::Tensor* continuous);
+  UpdateStats Finish(UpdateStats s);  // fills the counters
   Json Metadata() const;
   // The goal rows for the current observation: the scenario's, or the provider's goal repeated.
   torch::Tensor CurrentGoal();

@@ -34,6 +34,7 @@ Row MeasureSteps(const scenarios::ScenarioPtr& s, int batch, double seconds) {
   const auto& in = s->info();
   constexpr int kSets = 256;
   const auto& space = in.agents[0].discrete_actions;  // one agent, one discrete component
+  INFOBOT_CHECK(in.num_agents() == 1 && space.size() == 1);
   std::vector<int32_t> acts(static_cast<size_t>(kSets) * batch);
   Rng rng(3);
   for (auto& a : acts) space.Sample(rng, &a);

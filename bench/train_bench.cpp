@@ -13,7 +13,6 @@
 #include <string>
 
 #include "agents/a2c.h"
-#include "agents/fast_mlp.h"
 #include "agents/threads.h"
 #include "scenarios/vector_env.h"
 

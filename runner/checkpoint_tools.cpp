@@ -71,7 +71,7 @@ const agents::Trainer& Learner(const LoadedCheckpoint& l, const std::string& wha
   const auto* t = dynamic_cast<const agents::Trainer*>(l.agent.get());
   if (!t)
     throw ConfigError("CHECKPOINT", "a " + l.e.agent.algorithm + " run has no trained policy to " + what +
-                                        " (infobot render TARGET plays the random policy)");
+                                        " (its checkpoint can be evaluated with infobot eval)");
   return *t;
 }
 

@@ -168,7 +168,8 @@ Experiment LoadExperiment(const Json& doc) {
   e.variant = top.String("variant", e.variant);
   CheckName(e.variant, "/variant");
   e.scenario = scenarios::MakeScenario(top.Required("scenario"), "/scenario");
-  if (const Json* agent = top.Optional("agent")) e.agent = agents::AgentConfig::FromJson(*agent, "/agent");
+  const Json* agent = top.Optional("agent");  // absent: every default (a2c's table resolved)
+  e.agent = agents::AgentConfig::FromJson(agent ? *agent : Json::object(), "/agent");
   if (e.agent.comm.mode == "gate" && e.scenario->info().agents[0].message_blocks == 0)
     throw ConfigError("/agent/comm/mode", "the gate withholds messages received on the goal channel, and " +
                                               e.scenario->info().name +

@@ -18,11 +18,6 @@ namespace {
 
 int MessageBlocks(const scenarios::ScenarioPtr& s) { return s->info().agents[0].message_blocks; }
 
-void WithholdAll(scenarios::VectorEnv& env) {
-  const size_t a = static_cast<size_t>(env.info().num_agents());
-  std::fill(env.delivery(), env.delivery() + env.num_envs() * a * a, 0);
-}
-
 }  // namespace
 
 bool Learns(const Experiment& e) { return agents::AlgorithmRegistry::Get().Find(e.agent.algorithm)->learns; }
@@ -37,7 +32,7 @@ bool AnalysesUtterances(const Experiment& e, const scenarios::ScenarioPtr& s) {
 }
 
 std::unique_ptr<agents::Agent> MakeRunAgent(const Experiment& e, uint64_t seed, scenarios::VectorEnv& env) {
-  if (e.agent.comm.mode == "off") WithholdAll(env);  // before the agent's first Reset
+  if (e.agent.comm.mode == "off") env.WithholdMessages();  // before the agent's first Reset
   auto agent = agents::MakeAgent(env, e.agent, seed);
   auto* t = dynamic_cast<agents::Trainer*>(agent.get());
   if (!t) return agent;  // the loader refuses these settings for algorithms that do not learn

@@ -23,19 +23,18 @@ void RunMetrics::Declare(Producers<Source>* list, std::string name, std::functio
 }
 
 RunMetrics::RunMetrics(const Experiment& e) {
-  using agents::UpdateStats;
   columns_ = {"step", "update", "wall_seconds", "sps"};
-  Declare<UpdateStats>(&update_, "episodes", [](const UpdateStats& s) { return Json(s.episodes); });
-  Declare<UpdateStats>(&update_, "return", [](const UpdateStats& s) { return s.episodes > 0 ? Json(s.mean_return) : Json(); });
-  Declare<UpdateStats>(&update_, "length", [](const UpdateStats& s) { return s.episodes > 0 ? Json(s.mean_length) : Json(); });
+  Declare<UpdateReport>(&update_, "episodes", [](const UpdateReport& s) { return Json(s.stats.episodes); });
+  Declare<UpdateReport>(&update_, "return", [](const UpdateReport& s) { return s.window.empty ? Json() : Json(s.window.ret); });
+  Declare<UpdateReport>(&update_, "length", [](const UpdateReport& s) { return s.window.empty ? Json() : Json(s.window.length); });
   for (const auto& m : e.scenario->info().metric_names)
-    Declare<UpdateStats>(&update_, m, [m](const UpdateStats& s) { return Named(s.episode_metrics, m); });
+    Declare<UpdateReport>(&update_, m, [m](const UpdateReport& s) { return Named(s.window.metrics, m); });
   if (Learns(e)) {
-    Declare<UpdateStats>(&update_, "policy_loss", [](const UpdateStats& s) { return Json(s.policy_loss); });
-    Declare<UpdateStats>(&update_, "value_loss", [](const UpdateStats& s) { return Json(s.value_loss); });
-    Declare<UpdateStats>(&update_, "entropy", [](const UpdateStats& s) { return Json(s.entropy); });
-    Declare<UpdateStats>(&update_, "kl", [](const UpdateStats& s) { return Json(s.kl); });
-    Declare<UpdateStats>(&update_, "bonus", [](const UpdateStats& s) { return Json(s.bonus); });
+    Declare<UpdateReport>(&update_, "policy_loss", [](const UpdateReport& s) { return Json(s.stats.policy_loss); });
+    Declare<UpdateReport>(&update_, "value_loss", [](const UpdateReport& s) { return Json(s.stats.value_loss); });
+    Declare<UpdateReport>(&update_, "entropy", [](const UpdateReport& s) { return Json(s.stats.entropy); });
+    Declare<UpdateReport>(&update_, "kl", [](const UpdateReport& s) { return Json(s.stats.kl); });
+    Declare<UpdateReport>(&update_, "bonus", [](const UpdateReport& s) { return Json(s.stats.bonus); });
   }
   // The statistics the communication setting produces (the gate's, the losses' of comm/).
   std::vector<std::string> named;
@@ -43,7 +42,7 @@ RunMetrics::RunMetrics(const Experiment& e) {
   if (e.agent.comm.signal_coef > 0) named.push_back("utterance_info");
   if (e.agent.comm.predict_goal > 0) named.insert(named.end(), {"goal_prediction", "goal_accuracy"});
   for (const auto& n : named)
-    Declare<UpdateStats>(&update_, n, [n](const UpdateStats& s) { return Named(s.filter_stats, n); });
+    Declare<UpdateReport>(&update_, n, [n](const UpdateReport& s) { return Named(s.stats.filter_stats, n); });
 
   for (const auto& es : e.eval_scenarios) {
     const std::string p = "eval/" + es.label + "/";
@@ -68,8 +67,8 @@ RunMetrics::RunMetrics(const Experiment& e) {
   }
 }
 
-void RunMetrics::FromUpdate(const agents::UpdateStats& stats, Json* row) const {
-  for (const auto& [name, get] : update_) (*row)[name] = get(stats);
+void RunMetrics::FromUpdate(const UpdateReport& update, Json* row) const {
+  for (const auto& [name, get] : update_) (*row)[name] = get(update);
 }
 
 void RunMetrics::FromEval(size_t k, const EvalReport& report, Json* row) const {

@@ -21,6 +21,12 @@
 
 namespace infobot::runner {
 
+// One update's outcome: its stats and the episode window's means at that point.
+struct UpdateReport {
+  agents::UpdateStats stats;
+  agents::WindowMeans window;
+};
+
 // One evaluation scenario's outcome: the agent's result and the utterances counted during it
 // (empty where the scenario has no utterances or no labels).
 struct EvalReport {
@@ -32,9 +38,9 @@ class RunMetrics {
  public:
   explicit RunMetrics(const Experiment& e);
   const std::vector<std::string>& columns() const { return columns_; }
-  // Writes the update's columns into `row` (null where the value does not exist yet, e.g. the
-  // return before the first finished episode).
-  void FromUpdate(const agents::UpdateStats& stats, Json* row) const;
+  // Writes the update's columns into `row`: its stats and the agent's episode-window means (null
+  // where the value does not exist yet, e.g. the return before the first finished episode).
+  void FromUpdate(const UpdateReport& update, Json* row) const;
   // Writes evaluation scenario k's columns (Experiment::eval_scenarios order).
   void FromEval(size_t k, const EvalReport& report, Json* row) const;
 
@@ -45,7 +51,7 @@ class RunMetrics {
   void Declare(Producers<Source>* list, std::string name, std::function<Json(const Source&)> get);
 
   std::vector<std::string> columns_;
-  Producers<agents::UpdateStats> update_;
+  Producers<UpdateReport> update_;
   std::vector<Producers<EvalReport>> eval_;
 };
 

@@ -140,7 +140,7 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
     }
     // A metrics row: the update's columns, the evaluation's (empty between evaluations), the clock.
     Json row = Json::object();
-    metrics.FromUpdate(stats, &row);
+    metrics.FromUpdate({stats, agents::Means(agent->episodes(), e.scenario->info().metric_names)}, &row);
     if (do_eval) {
       last_eval = Json::object();
       EvaluateAll(e, seed, *agent, metrics, &last_eval, &grounding);

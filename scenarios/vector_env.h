@@ -14,6 +14,7 @@
 // truncated: they are never both set.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -39,6 +40,8 @@ class VectorEnv {
   float* continuous_actions() { return continuous_actions_.data(); }
   // Optional delivery mask [B][listener][speaker]; all ones by default (see EnvIO::delivery).
   uint8_t* delivery() { return delivery_.data(); }
+  // Zeroes the whole delivery mask: every message withheld (the no-communication setting).
+  void WithholdMessages() { std::fill(delivery_.begin(), delivery_.end(), 0); }
   const float* obs() const { return obs_.data(); }
   const float* goal() const { return goal_.data(); }
   const float* final_obs() const { return final_obs_.data(); }

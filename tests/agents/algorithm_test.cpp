@@ -28,7 +28,7 @@ std::vector<double> Stats(Agent& agent, int updates) {
   for (int u = 0; u < updates; ++u) {
     const auto s = agent.Update();
     out.insert(out.end(), {static_cast<double>(s.env_steps), static_cast<double>(s.update), s.policy_loss,
-                           s.value_loss, s.kl, s.mean_return, static_cast<double>(s.episodes)});
+                           s.value_loss, s.kl, Means(agent.episodes(), {}).ret, static_cast<double>(s.episodes)});
   }
   return out;
 }

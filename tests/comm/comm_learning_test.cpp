@@ -15,10 +15,7 @@ namespace {
 double TrainReference(bool talk, int updates) {
   auto s = scenarios::MakeScenario("particles/reference");
   scenarios::VectorEnv env(s, 16, 3);
-  if (!talk) {  // the no-communication setting: the delivery mask withholds every message
-    const size_t a = static_cast<size_t>(env.info().num_agents());
-    std::fill(env.delivery(), env.delivery() + env.num_envs() * a * a, 0);
-  }
+  if (!talk) env.WithholdMessages();  // the no-communication setting: the delivery mask withholds every message
   torch::manual_seed(3);
   NetworkOptions net;
   net.bottleneck = "none";
