@@ -67,6 +67,14 @@ add_test(NAME cli:docs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/docs_test.sh
                                     ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli:docs PROPERTIES LABELS "cli")
 
+# docs/performance.md's tables are the benchmark data files' (bench/results/*.csv), word for word.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_FOUND)
+  add_test(NAME cli:perf-docs COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/bench_tables --check
+                                      ${PROJECT_SOURCE_DIR}/docs/performance.md)
+  set_tests_properties(cli:perf-docs PROPERTIES LABELS "cli")
+endif()
+
 # The layering (DESIGN.md): no folder includes a higher one; no LibTorch below agents/.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P
                                ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
