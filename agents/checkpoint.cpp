@@ -143,13 +143,12 @@ void Trainer::LoadCheckpoint(const std::string& path) {
   if (!meta.contains("heads") && meta.value("goal_predictor", false)) meta["heads"] = {"goal_predictor"};
   // Files from before the bonus state was saved hold none: such a run continues with fresh counts.
   const bool bonus_state = meta.contains("bonus");
-  if (!bonus_state && bonus_) {
-    meta["bonus"] = bonus_->name();
-    std::cerr << "note: checkpoint " << path << " predates saved bonus state; the " << bonus_->name()
-              << " bonus continues with fresh visit counts, so this run does not continue the exact trajectory\n";
-  }
+  if (!bonus_state && bonus_) meta["bonus"] = bonus_->name();
   CheckMetadata(path, meta, Metadata(), {"format", "algorithm", "scenario", "num_envs", "network", "shape", "heads", "bonus"},
                 {{"heads", Json::array()}, {"bonus", "none"}});
+  if (!bonus_state && bonus_)
+    std::cerr << "note: checkpoint " << path << " predates saved bonus state; the " << bonus_->name()
+              << " bonus continues with fresh visit counts, so this run does not continue the exact trajectory\n";
   try {
     torch::serialize::InputArchive net, opt;
     archive.read("policy", net);
