@@ -35,20 +35,15 @@ torch::Tensor EnvTensors::Rows(const float* data, int per_agent_size) const {
   return torch::from_blob(const_cast<float*>(data), {rows_, per_agent_size}, torch::kFloat32).clone();
 }
 
-torch::Tensor EnvTensors::Obs() const {
+torch::Tensor EnvTensors::ObsRows(const float* data) const {
   std::vector<int64_t> sizes{rows_};
   for (int d : shape_.obs_shape) sizes.push_back(d);
   int64_t n = 1;
   for (int d : shape_.obs_shape) n *= d;
-  return Rows(env_.obs(), static_cast<int>(n)).view(sizes);
+  return Rows(data, static_cast<int>(n)).view(sizes);
 }
-torch::Tensor EnvTensors::FinalObs() const {
-  std::vector<int64_t> sizes{rows_};
-  for (int d : shape_.obs_shape) sizes.push_back(d);
-  int64_t n = 1;
-  for (int d : shape_.obs_shape) n *= d;
-  return Rows(env_.final_obs(), static_cast<int>(n)).view(sizes);
-}
+torch::Tensor EnvTensors::Obs() const { return ObsRows(env_.obs()); }
+torch::Tensor EnvTensors::FinalObs() const { return ObsRows(env_.final_obs()); }
 torch::Tensor EnvTensors::Goal() const {
   return shape_.goal_dim > 0 ? Rows(env_.goal(), shape_.goal_dim) : torch::zeros({rows_, 0});
 }

@@ -49,6 +49,7 @@ class EnvTensors {
 
  private:
   torch::Tensor Rows(const float* data, int per_agent_size) const;
+  torch::Tensor ObsRows(const float* data) const;  // [N, obs_shape...] from an observation buffer
   scenarios::VectorEnv& env_;
   NetworkShape shape_;
   int agents_, rows_;
