@@ -23,8 +23,8 @@ add_library(infobot_agents STATIC
   bottleneck.cpp
   distributions.cpp
   policy.cpp
-  fast_mlp.cpp
-  fused_a2c.cpp
+  kernels/dense.cpp
+  kernels/workspace.cpp
   env_tensors.cpp
   agent.cpp
   trainer.cpp
@@ -41,17 +41,20 @@ target_link_libraries(infobot_agents PUBLIC infobot_scenarios infobot_agent_opti
 target_include_directories(infobot_agents SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
 target_compile_options(infobot_agents PUBLIC ${TORCH_CXX_FLAGS})
 target_precompile_headers(infobot_agents PRIVATE pch.h)
-# fast_mlp.cpp, fused_a2c.cpp (no LibTorch): Eigen's tanh (fast_mlp) and the system BLAS's cblas_sgemm (libblas.so.3, the
-# runtime library LibTorch itself links; OpenBLAS once libopenblas0-pthread is installed).
-set_source_files_properties(fast_mlp.cpp fused_a2c.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
-# -fno-trapping-math and -fno-math-errno let the compiler vectorise fused_a2c's element-wise loops
+# kernels/ (no LibTorch): the system BLAS's cblas_sgemm (libblas.so.3, the runtime library
+# LibTorch itself links; OpenBLAS once libopenblas0-pthread is installed).
+set_source_files_properties(kernels/dense.cpp kernels/workspace.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+# -fno-trapping-math and -fno-math-errno let the compiler vectorise the kernels' element-wise loops
 # (tanh and sqrt among them); neither FP traps nor errno are read.
-set_source_files_properties(fused_a2c.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
+set_source_files_properties(kernels/dense.cpp kernels/workspace.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-trapping-math;-fno-math-errno")
 find_library(INFOBOT_BLAS3 NAMES libblas.so.3 REQUIRED)
-target_link_libraries(infobot_agents PRIVATE Eigen3::Eigen ${INFOBOT_BLAS3})
+target_link_libraries(infobot_agents PRIVATE ${INFOBOT_BLAS3})
 
 infobot_trainer_library(infobot_algorithms
   a2c.cpp
+  a2c_kernels.cpp
+  a2c_autograd.cpp
   ppo.cpp
   reinforce.cpp
   random.cpp

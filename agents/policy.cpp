@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "agents/fast_mlp.h"
 #include "core/error.h"
 
 namespace infobot::agents {
@@ -21,70 +20,27 @@ torch::nn::Sequential Mlp(int in, const std::vector<int>& hidden) {
   return s;
 }
 
-// Runs a stack of Linear and Tanh modules on n rows of x (width `in`, row stride ldx) through the
-// ping-pong buffers a and b; returns the output width and sets *y to the output rows.
-int RunStack(const torch::nn::Sequential& seq, const float* x, int n, int in, int ldx, std::vector<float>& a,
-             std::vector<float>& b, const float** y) {
-  const float* cur = x;
-  int width = in, ld = ldx;
-  bool into_a = true;
-  for (const auto& m : *seq) {
-    if (auto* lin = m.ptr()->as<torch::nn::LinearImpl>()) {
-      const int out = static_cast<int>(lin->weight.size(0));
-      std::vector<float>& dst = into_a ? a : b;
-      into_a = !into_a;
-      dst.resize(static_cast<size_t>(n) * out);
-      fast::Linear(cur, n, width, ld, lin->weight.data_ptr<float>(),
-                   lin->bias.defined() ? lin->bias.data_ptr<float>() : nullptr, out, dst.data(), out);
-      cur = dst.data();
-      width = ld = out;
-    } else {
-      INFOBOT_CHECK(m.ptr()->as<torch::nn::TanhImpl>() != nullptr);
-      INFOBOT_CHECK(cur != x);  // a stack starts with a Linear, so tanh never touches the input
-      fast::Tanh(const_cast<float*>(cur), n, width, ld);
-    }
-  }
-  *y = cur;
-  return ld;
-}
-
-// Rows [h, g] (n rows, D + G wide) into out.
-void ConcatRows(const float* h, int D, const float* g, int G, int n, std::vector<float>& out) {
-  out.resize(static_cast<size_t>(n) * (D + G));
-  for (int r = 0; r < n; ++r) {
-    float* row = out.data() + static_cast<size_t>(r) * (D + G);
-    std::copy(h + static_cast<size_t>(r) * D, h + static_cast<size_t>(r + 1) * D, row);
-    std::copy(g + static_cast<size_t>(r) * G, g + static_cast<size_t>(r + 1) * G, row + D);
-  }
-}
-
-// The critic and value layer on n rows of [h, g] (`width` wide): V [n].
-torch::Tensor CriticRows(const torch::nn::Sequential& critic, torch::nn::LinearImpl& value, const float* hg, int n,
-                         int width, std::vector<float>& a, std::vector<float>& b) {
-  const float* c = nullptr;
-  const int cw = RunStack(critic, hg, n, width, width, a, b, &c);
-  torch::Tensor v = torch::empty({n});
-  fast::Linear(c, n, cw, cw, value.weight.data_ptr<float>(), value.bias.data_ptr<float>(), 1, v.data_ptr<float>(), 1);
-  return v;
-}
-
-fused::Layer FusedOf(torch::nn::LinearImpl& lin) {
-  INFOBOT_CHECK(lin.weight.grad().defined() && lin.bias.defined() && lin.bias.grad().defined());
-  fused::Layer l;
+// A Linear as a raw layer; its gradient pointers when `grads` (they must then be defined).
+kernels::Layer KernelLayer(torch::nn::LinearImpl& lin, bool grads) {
+  INFOBOT_CHECK(lin.bias.defined());
+  kernels::Layer l;
   l.w = lin.weight.data_ptr<float>();
   l.b = lin.bias.data_ptr<float>();
-  l.gw = lin.weight.grad().data_ptr<float>();
-  l.gb = lin.bias.grad().data_ptr<float>();
+  if (grads) {
+    INFOBOT_CHECK(lin.weight.grad().defined() && lin.bias.grad().defined());
+    l.gw = lin.weight.grad().data_ptr<float>();
+    l.gb = lin.bias.grad().data_ptr<float>();
+  }
   l.out = static_cast<int>(lin.weight.size(0));
   l.in = static_cast<int>(lin.weight.size(1));
   return l;
 }
 
-fused::Stack FusedStack(const torch::nn::Sequential& seq) {
-  fused::Stack s;
+kernels::Stack KernelStack(const torch::nn::Sequential& seq, bool grads) {
+  kernels::Stack s;
   for (const auto& m : *seq) {
     if (auto* lin = m.ptr()->as<torch::nn::LinearImpl>()) {
-      s.push_back(FusedOf(*lin));
+      s.push_back(KernelLayer(*lin, grads));
     } else {
       INFOBOT_CHECK(m.ptr()->as<torch::nn::TanhImpl>() != nullptr && !s.empty() && !s.back().tanh);
       s.back().tanh = true;
@@ -172,26 +128,6 @@ torch::Tensor PolicyImpl::CriticInput(const torch::Tensor& hg) const {
   return hg.view({n / A, A, w}).index_select(1, critic_order_).reshape({n, A * w});
 }
 
-const float* PolicyImpl::CriticRowsIn(const float* hg, int n, int width, int* critic_width) {
-  if (!central()) {
-    *critic_width = width;
-    return hg;
-  }
-  const int A = shape_.agents;
-  INFOBOT_CHECK(n % A == 0);
-  const int64_t* order = critic_order_.data_ptr<int64_t>();
-  central_.resize(static_cast<size_t>(n) * A * width);
-  for (int r = 0; r < n; ++r) {
-    const int base = r - r % A, i = r % A;
-    float* out = central_.data() + static_cast<size_t>(r) * A * width;
-    for (int k = 0; k < A; ++k)
-      std::copy(hg + static_cast<size_t>(base + order[i * A + k]) * width,
-                hg + static_cast<size_t>(base + order[i * A + k] + 1) * width, out + static_cast<size_t>(k) * width);
-  }
-  *critic_width = A * width;
-  return central_.data();
-}
-
 torch::Tensor PolicyImpl::Features(const torch::Tensor& obs) {
   if (options_.body == "mlp") return obs.flatten(1);
   if (options_.body == "cnn") return torch::relu(feature_->forward(cnn_->forward(obs)));
@@ -267,77 +203,30 @@ PolicyOutput PolicyImpl::Infer(const torch::Tensor& obs, const torch::Tensor& go
                                const torch::Tensor& eps, bool with_value) {
   torch::NoGradGuard no_grad;
   if (options_.body != "mlp" || !kernels_) return forward(obs, goal, hidden, eps, with_value);
+  kernels::Net net;
+  INFOBOT_CHECK(KernelLayout(&net, /*grads=*/false));
   const auto x = obs.reshape({obs.size(0), -1}).to(torch::kFloat32).contiguous();
-  const int n = static_cast<int>(x.size(0)), D = state_dim_, G = shape_.goal_dim;
-  const float* h = x.data_ptr<float>();
-  torch::Tensor gc;
-  if (G > 0) {
-    gc = goal.to(torch::kFloat32).contiguous();
-    ConcatRows(h, D, gc.data_ptr<float>(), G, n, hg_);
-  }
-  const float* hg = G > 0 ? hg_.data() : h;  // [h, g] rows, D + G wide
-  torch::Tensor kl = torch::zeros({n});
-  const float* actor_x = hg;
-  int actor_in = D + G;
-  if (has_bottleneck()) {
-    const BottleneckOptions& bo = bottleneck_->options();
-    const int Z = bo.z_dim;
-    const float lo = static_cast<float>(bo.min_logvar), hi = static_cast<float>(bo.max_logvar);
-    const float* st = nullptr;  // encoder output rows [mu, logvar]
-    const int sw = RunStack(bottleneck_->encoder(), hg, n, D + G, D + G, a_, b_, &st);
-    INFOBOT_CHECK(sw == 2 * Z);
-    const float* qs = nullptr;  // learned prior rows [mu_q, logvar_q]
-    if (bottleneck_->prior_net()) RunStack(bottleneck_->prior_net(), h, n, D, D, c_, d_, &qs);
-    torch::Tensor ec;
-    const float* e = nullptr;
-    if (eps.defined()) {
-      ec = eps.to(torch::kFloat32).contiguous();
-      e = ec.data_ptr<float>();
-    }
-    hz_.resize(static_cast<size_t>(n) * (D + Z));
-    float* klp = kl.data_ptr<float>();
-    for (int r = 0; r < n; ++r) {
-      float* row = hz_.data() + static_cast<size_t>(r) * (D + Z);
-      std::copy(h + static_cast<size_t>(r) * D, h + static_cast<size_t>(r + 1) * D, row);
-      float sum = 0.f;
-      for (int k = 0; k < Z; ++k) {
-        const float mu = st[r * sw + k], lv = std::clamp(st[r * sw + Z + k], lo, hi);
-        row[D + k] = e ? mu + std::exp(0.5f * lv) * e[r * Z + k] : mu;
-        sum += qs ? fast::GaussianKlTerm(mu, lv, qs[r * sw + k], std::clamp(qs[r * sw + Z + k], lo, hi))
-                  : fast::StandardKlTerm(mu, lv);
-      }
-      klp[r] = sum;
-    }
-    actor_x = hz_.data();
-    actor_in = D + Z;
-  }
-  const float* a = nullptr;
-  const int aw = RunStack(actor_, actor_x, n, actor_in, actor_in, a_, b_, &a);
+  const auto g = goal.to(torch::kFloat32).contiguous();
+  const auto e = eps.defined() ? eps.to(torch::kFloat32).contiguous() : torch::Tensor();
+  const int n = static_cast<int>(x.size(0));
+  infer_.Begin(net, 1, n);
+  infer_.Forward(net, 0, x.data_ptr<float>(), net.G > 0 ? g.data_ptr<float>() : nullptr,
+                 e.defined() ? e.data_ptr<float>() : nullptr);
+  auto rows = [n](const float* p, int width) { return torch::from_blob(const_cast<float*>(p), {n, width}).clone(); };
   torch::Tensor logits, mean, log_std, value;
-  if (logits_) {
-    const int L = static_cast<int>(logits_->weight.size(0));
-    logits = torch::empty({n, L});
-    fast::Linear(a, n, aw, aw, logits_->weight.data_ptr<float>(), logits_->bias.data_ptr<float>(), L,
-                 logits.data_ptr<float>(), L);
-  }
+  if (logits_) logits = rows(infer_.logits(0), net.logits.out);
   if (mean_) {
-    const int B = shape_.box_dim;
-    mean = torch::empty({n, B});
-    fast::Linear(a, n, aw, aw, mean_->weight.data_ptr<float>(), mean_->bias.data_ptr<float>(), B,
-                 mean.data_ptr<float>(), B);
+    mean = rows(infer_.mean(0), net.mean.out);
     log_std = log_std_.detach().expand_as(mean);
   }
-  if (with_value) {  // the [h, g] rows built above
-    int cw = 0;
-    const float* cin = CriticRowsIn(hg, n, D + G, &cw);
-    value = CriticRows(critic_, *value_, cin, n, cw, c_, d_);
-  }
-  return PolicyOutput{ActionDistribution(shape_.nvec, logits, mean, log_std), value, kl, torch::Tensor()};
+  if (with_value) value = rows(infer_.Values(net, nullptr, nullptr), 1).view({n});
+  return PolicyOutput{ActionDistribution(shape_.nvec, logits, mean, log_std), value,
+                      rows(infer_.kl(0), 1).view({n}), torch::Tensor()};
 }
 
-bool PolicyImpl::FusedLayout(fused::Net* net) {
+bool PolicyImpl::KernelLayout(kernels::Net* net, bool grads) {
   if (options_.body != "mlp") return false;
-  fused::Net n;
+  kernels::Net n;
   n.D = state_dim_;
   n.G = shape_.goal_dim;
   if (has_bottleneck()) {
@@ -345,20 +234,22 @@ bool PolicyImpl::FusedLayout(fused::Net* net) {
     n.Z = bo.z_dim;
     n.min_logvar = static_cast<float>(bo.min_logvar);
     n.max_logvar = static_cast<float>(bo.max_logvar);
-    n.encoder = FusedStack(bottleneck_->encoder());
-    if (bottleneck_->prior_net()) n.prior = FusedStack(bottleneck_->prior_net());
+    n.encoder = KernelStack(bottleneck_->encoder(), grads);
+    if (bottleneck_->prior_net()) n.prior = KernelStack(bottleneck_->prior_net(), grads);
   }
-  n.actor = FusedStack(actor_);
-  if (logits_) n.logits = FusedOf(*logits_);
+  n.actor = KernelStack(actor_, grads);
+  if (logits_) n.logits = KernelLayer(*logits_, grads);
   if (mean_) {
-    n.mean = FusedOf(*mean_);
-    INFOBOT_CHECK(log_std_.grad().defined());
+    n.mean = KernelLayer(*mean_, grads);
     n.log_std = log_std_.data_ptr<float>();
-    n.g_log_std = log_std_.grad().data_ptr<float>();
+    if (grads) {
+      INFOBOT_CHECK(log_std_.grad().defined());
+      n.g_log_std = log_std_.grad().data_ptr<float>();
+    }
   }
   for (int64_t k : shape_.nvec) n.nvec.push_back(static_cast<int>(k));
-  n.critic = FusedStack(critic_);
-  n.critic.push_back(FusedOf(*value_));
+  n.critic = KernelStack(critic_, grads);
+  n.critic.push_back(KernelLayer(*value_, grads));
   n.agents = shape_.agents;
   n.central = central();
   *net = std::move(n);
@@ -368,18 +259,14 @@ bool PolicyImpl::FusedLayout(fused::Net* net) {
 torch::Tensor PolicyImpl::InferValue(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden) {
   torch::NoGradGuard no_grad;
   if (options_.body != "mlp" || !kernels_) return Value(obs, goal, hidden);
+  kernels::Net net;
+  INFOBOT_CHECK(KernelLayout(&net, /*grads=*/false));
   const auto x = obs.reshape({obs.size(0), -1}).to(torch::kFloat32).contiguous();
-  const int n = static_cast<int>(x.size(0)), D = state_dim_, G = shape_.goal_dim;
-  const float* h = x.data_ptr<float>();
-  torch::Tensor gc;
-  std::vector<float>& hg = hz_;  // free here (Infer has finished with it)
-  if (G > 0) {
-    gc = goal.to(torch::kFloat32).contiguous();
-    ConcatRows(h, D, gc.data_ptr<float>(), G, n, hg);
-  }
-  int cw = 0;
-  const float* cin = CriticRowsIn(G > 0 ? hg.data() : h, n, D + G, &cw);
-  return CriticRows(critic_, *value_, cin, n, cw, c_, d_);
+  const auto g = goal.to(torch::kFloat32).contiguous();
+  const int n = static_cast<int>(x.size(0));
+  infer_.Begin(net, 1, n);
+  infer_.SetRows(net, 0, x.data_ptr<float>(), net.G > 0 ? g.data_ptr<float>() : nullptr);
+  return torch::from_blob(const_cast<float*>(infer_.Values(net, nullptr, nullptr)), {n}).clone();
 }
 
 }  // namespace infobot::agents

@@ -17,7 +17,7 @@
 
 #include "agents/bottleneck.h"
 #include "agents/distributions.h"
-#include "agents/fused_a2c.h"
+#include "agents/kernels/workspace.h"
 #include "agents/options.h"
 #include "agents/pch.h"
 #include "core/json_reader.h"
@@ -43,9 +43,9 @@ struct PolicyOutput {
 
 class PolicyImpl : public torch::nn::Module {
  public:
-  // `kernels` (the run's agent.fast): Infer runs the mlp body on the raw kernels (fast_mlp.h) and
-  // A2C takes its fused update (fused_a2c.h); false runs LibTorch throughout. Fixed at
-  // construction, never a process-wide setting.
+  // `kernels` (the run's agent.fast): Infer runs the mlp body on the raw-buffer kernels
+  // (agents/kernels/) and A2C takes its kernel backend (a2c.h); false runs LibTorch throughout.
+  // Fixed at construction, never a process-wide setting.
   PolicyImpl(const NetworkShape& shape, const NetworkOptions& options, bool kernels = true);
 
   // One step for N rows. `hidden`: [N, H] for the gru body (ignored otherwise). `eps`: [N, z_dim]
@@ -63,17 +63,19 @@ class PolicyImpl : public torch::nn::Module {
   torch::Tensor Value(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden);
 
   // forward() and Value() for acting, without gradients: rollouts and evaluation. With the mlp body
-  // the layers run as raw kernels (fast_mlp.h: the same BLAS, no per-operator dispatch or autograd
-  // bookkeeping), equal to forward() up to float rounding (tests/agents/fast_mlp_test.cpp); other
-  // bodies fall back to forward() under NoGradGuard. The outputs do not require gradients.
+  // and kernels on, the network runs on the kernels' forward pass (kernels::Workspace::Forward, the
+  // one A2C's kernel backend rolls out with: the same BLAS, no per-operator dispatch or autograd
+  // bookkeeping), equal to forward() up to float rounding (tests/agents/kernels_infer_test.cpp);
+  // otherwise forward() under NoGradGuard. The outputs do not require gradients.
   PolicyOutput Infer(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
                      const torch::Tensor& eps, bool with_value = true);
   torch::Tensor InferValue(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden);
 
-  // The mlp network as raw layers for A2C's fused path (fused_a2c.h): pointers into the parameters
-  // and their gradients, which must be defined (the trainer's flat buffers). False, and *net
-  // untouched, for the cnn and gru bodies. Valid until the parameters' storage changes.
-  bool FusedLayout(fused::Net* net);
+  // The mlp network as raw layers (agents/kernels/workspace.h): pointers into the parameters and,
+  // with `grads`, into their gradients, which must then be defined (the trainer's flat buffers).
+  // False, and *net untouched, for the cnn and gru bodies. Valid until the parameters' storage
+  // changes.
+  bool KernelLayout(kernels::Net* net, bool grads = true);
 
   bool recurrent() const { return options_.body == "gru"; }
   int hidden_size() const { return recurrent() ? options_.feature_dim : 0; }
@@ -89,8 +91,6 @@ class PolicyImpl : public torch::nn::Module {
   // The critic's input from the rows [h, g]: themselves ("local"), or, for the central critic, each
   // row followed by the other agents' rows of its instance.
   torch::Tensor CriticInput(const torch::Tensor& hg) const;
-  // The same on raw rows (Infer's fast path): returns the rows to feed the critic and their width.
-  const float* CriticRowsIn(const float* hg, int n, int width, int* critic_width);
   bool central() const { return options_.critic == "central" && shape_.agents > 1; }
   PolicyOutput Heads(const torch::Tensor& h, const torch::Tensor& goal, const torch::Tensor& eps, bool with_value = true);
 
@@ -105,8 +105,7 @@ class PolicyImpl : public torch::nn::Module {
   torch::nn::Sequential actor_{nullptr}, critic_{nullptr};
   torch::nn::Linear logits_{nullptr}, mean_{nullptr}, value_{nullptr};
   torch::Tensor log_std_;
-  // Infer's scratch rows ([h, g], [h, z], and two ping-pong pairs for the layer stacks).
-  std::vector<float> hg_, hz_, a_, b_, c_, d_, central_;
+  kernels::Workspace infer_;  // Infer's and InferValue's rows and activations (one step)
   torch::Tensor critic_order_;  // [A * A]: for each agent, itself then the others (central critic)
 };
 TORCH_MODULE(Policy);

@@ -3,8 +3,8 @@
 // Prints env-steps/s, updates/s and the split of an update into environment, forward (rollout
 // inference, returns, loss) and backward + optimiser.
 //   build/infobot_bench_train [--no-fast] [scenario] [updates] [scenario params as JSON]
-// --no-fast: the LibTorch path (rollouts through forward(), the update through autograd and
-// torch::optim) instead of the fused raw-kernel path (agents/fused_a2c.h, agents/fast_mlp.h).
+// --no-fast: A2C's autograd backend (rollouts through forward(), the update through autograd)
+// instead of its kernel backend (agents/kernels/, agents/a2c_kernels.cpp).
 // The BLAS core OpenBLAS picked is printed: OPENBLAS_CORETYPE (an OpenBLAS setting) overrides it.
 #include <dlfcn.h>
 
@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
                 updates, total);
     using CoreName = const char* (*)();
     auto core = reinterpret_cast<CoreName>(dlsym(RTLD_DEFAULT, "openblas_get_corename"));
-    std::printf("  path %s, BLAS %s\n", a2c.Fusable() ? "fused" : "LibTorch", core ? core() : "(not OpenBLAS)");
+    std::printf("  path %s, BLAS %s\n", a2c.UsesKernels() ? "kernels" : "autograd", core ? core() : "(not OpenBLAS)");
     std::printf("  %.0f env-steps/s, %.1f updates/s\n", steps / total, updates / total);
     std::printf("  split: env %.1f%%, forward %.1f%%, backward+optimiser %.1f%%, other %.1f%%\n", 100 * env_s / total,
                 100 * fwd_s / total, 100 * bwd_s / total, 100 * (total - env_s - fwd_s - bwd_s) / total);

@@ -38,8 +38,9 @@ add_executable(infobot_agents_tests
   agents/trainer_test.cpp
   agents/algorithm_test.cpp
   agents/goal_provider_test.cpp
-  agents/fast_mlp_test.cpp
-  agents/fused_a2c_test.cpp
+  agents/a2c_kernels_test.cpp
+  agents/kernels/dense_test.cpp
+  agents/kernels/workspace_test.cpp
   comm/gate_test.cpp
   comm/losses_test.cpp
   comm/grounding_test.cpp

@@ -1,5 +1,5 @@
-// tests/agents/network_configs.h — the network configurations the raw-kernel paths serve, shared by
-// fast_mlp_test.cpp (Infer = forward) and fused_a2c_test.cpp (fused gradient = autograd).
+// tests/agents/network_configs.h — the network configurations the raw-buffer kernels serve, shared
+// by kernels/workspace_test.cpp (Infer = forward) and a2c_kernels_test.cpp (gradient = autograd).
 #pragma once
 
 #include <vector>

@@ -16,12 +16,14 @@ double TrainReference(bool talk, int updates) {
   auto s = scenarios::MakeScenario("particles/reference");
   scenarios::VectorEnv env(s, 16, 3);
   if (!talk) env.WithholdMessages();  // the no-communication setting: the delivery mask withholds every message
-  torch::manual_seed(3);
+  // Seed 1. Over seeds 1-7 the talking run ends at 0.11-0.14 in six; seed 3 starts talking late
+  // and ends at 0.31 (measured at the commit that made A2C one loop).
+  torch::manual_seed(1);
   NetworkOptions net;
   net.bottleneck = "none";
   Policy policy(testing::ShapeOf(env), net);
   A2COptions o;
-  o.common.seed = 3;
+  o.common.seed = 1;
   o.common.gamma = 0.9;
   o.common.lr = 2e-3;
   A2C a2c(env, policy, o);

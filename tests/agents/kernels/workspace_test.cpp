@@ -1,5 +1,6 @@
-// tests/agents/fast_mlp_test.cpp — PolicyImpl::Infer (the raw-kernel rollout path) equals
-// PolicyImpl::forward for every configuration it serves, and keeps up with parameter updates.
+// tests/agents/kernels/workspace_test.cpp — the kernels' forward pass (kernels::Workspace, through
+// PolicyImpl::Infer) equals PolicyImpl::forward for every configuration it serves, and keeps up
+// with parameter updates; the gru body falls back to LibTorch; the central critic's row order.
 #include <catch2/catch.hpp>
 
 #include "agents/policy.h"
@@ -38,7 +39,7 @@ void Compare(Policy p, const torch::Tensor& obs, const torch::Tensor& goal, cons
 
 }  // namespace
 
-TEST_CASE("Infer equals forward: bottleneck or not, both priors, discrete and Gaussian heads", "[fast]") {
+TEST_CASE("Infer equals forward: bottleneck or not, both priors, discrete and Gaussian heads", "[kernels]") {
   int k = 0;
   for (const auto& c : infobot::testing::NetConfigs()) {
     DYNAMIC_SECTION("config " << k++ << " " << c.bottleneck << " " << c.prior << " " << c.critic) {
@@ -66,7 +67,7 @@ TEST_CASE("Infer equals forward: bottleneck or not, both priors, discrete and Ga
   }
 }
 
-TEST_CASE("Infer falls back to forward for the gru body", "[fast]") {
+TEST_CASE("Infer falls back to forward for the gru body", "[kernels]") {
   torch::manual_seed(1);
   NetworkShape shape;
   shape.obs_shape = {6};
@@ -83,7 +84,7 @@ TEST_CASE("Infer falls back to forward for the gru body", "[fast]") {
   CHECK(torch::equal(a.hidden, b.hidden));
 }
 
-TEST_CASE("the central critic reads every agent of the instance, its own row first", "[fast]") {
+TEST_CASE("the central critic reads every agent of the instance, its own row first", "[kernels]") {
   torch::manual_seed(2);
   NetworkShape shape;
   shape.obs_shape = {5};

@@ -1,108 +1,22 @@
-// agents/fused_a2c.cpp — see fused_a2c.h.
-#include "agents/fused_a2c.h"
+// agents/kernels/workspace.cpp — see workspace.h.
+#include "agents/kernels/workspace.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 
-#include "agents/fast_mlp.h"
 
 extern "C" void cblas_sgemm(int order, int trans_a, int trans_b, int m, int n, int k, float alpha, const float* a,
                             int lda, const float* b, int ldb, float beta, float* c, int ldc);
 
-// The element-wise loops below are written for the compiler to vectorise (this file is compiled
-// with -fno-trapping-math) and cloned for AVX-512, AVX2 and the baseline, picked at load time.
-#define INFOBOT_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-
-namespace infobot::agents::fused {
+namespace infobot::agents::kernels {
 
 namespace {
 
 constexpr int kRowMajor = 101, kNoTrans = 111, kTrans = 112;
 
 size_t Sz(int rows, int cols) { return static_cast<size_t>(rows) * static_cast<size_t>(cols); }
-
-// tanh(x) = 1 - 2 / (exp(2x) + 1) on x clamped to [-9, 9] (tanh(9) is 1 in float), exp by range
-// reduction: 2x / ln 2 = k + f with k an integer and |f| <= 1/2, e^(f ln 2) by its Taylor series
-// to degree 6, 2^k by building the float's exponent. Absolute error below 2e-7 (the tests compare
-// with LibTorch's tanh). Faster than Eigen's tanh, which the build can only vectorise for SSE
-// (fast::Tanh, kept for PolicyImpl::Infer so that the LibTorch path's runs keep their figures).
-// NaN stays NaN (so that the NaN guard sees it), computed on 0 to keep the integer part defined.
-INFOBOT_VECTOR_CLONES void TanhInPlace(float* x, size_t n) {
-  for (size_t i = 0; i < n; ++i) {
-    const float xi = x[i];
-    const bool nan = !(xi == xi);
-    const float xc = std::min(std::max(nan ? 0.f : xi, -9.f), 9.f);
-    const float t = xc * 2.8853900817779268f;                       // 2x / ln 2
-    const int32_t k = static_cast<int32_t>(t + 64.5f) - 64;          // nearest integer (t > -64)
-    const float f = (t - static_cast<float>(k)) * 0.6931471805599453f;  // |f| <= ln(2) / 2
-    float p = 1.f / 720.f;
-    p = p * f + 1.f / 120.f;
-    p = p * f + 1.f / 24.f;
-    p = p * f + 1.f / 6.f;
-    p = p * f + 0.5f;
-    p = p * f + 1.f;
-    p = p * f + 1.f;
-    const float two_k = __builtin_bit_cast(float, (k + 127) << 23);
-    const float y = 1.f - 2.f / (p * two_k + 1.f);
-    x[i] = nan ? xi : y;
-  }
-}
-
-// dy *= 1 - y^2 (tanh's derivative from its output).
-INFOBOT_VECTOR_CLONES void TanhBackward(float* __restrict dy, const float* __restrict y, size_t n) {
-  for (size_t i = 0; i < n; ++i) dy[i] *= 1.f - y[i] * y[i];
-}
-
-// gb[j] = sum over rows of d[r, j] (d: n x m, row-major).
-INFOBOT_VECTOR_CLONES void ColumnSums(const float* __restrict d, int n, int m, float* __restrict gb) {
-  for (int j = 0; j < m; ++j) gb[j] = 0.f;
-  for (int r = 0; r < n; ++r)
-    for (int j = 0; j < m; ++j) gb[j] += d[static_cast<size_t>(r) * m + j];
-}
-
-// Forward through a stack on rows [row0, row0 + n) of x (row stride ldx), keeping each layer's
-// output in acts[l] (all rows of the rollout, so the update sees one matrix per layer).
-void ForwardStack(const Stack& s, const float* x, int ldx, int row0, int n, std::vector<std::vector<float>>& acts) {
-  const float* cur = x + Sz(row0, ldx);
-  int ld = ldx;
-  for (size_t l = 0; l < s.size(); ++l) {
-    const Layer& L = s[l];
-    float* y = acts[l].data() + Sz(row0, L.out);
-    fast::Linear(cur, n, L.in, ld, L.w, L.b, L.out, y, L.out);
-    if (L.tanh) TanhInPlace(y, Sz(n, L.out));
-    cur = y;
-    ld = L.out;
-  }
-}
-
-// Back-propagates dy (n x the last layer's out: d L / d the stack's output) through a stack whose
-// forward pass kept its outputs in acts (first n rows) on input x (row stride ldx). Writes every
-// layer's weight and bias gradient; dx (optional, n x the first layer's in) receives d L / d x.
-// dy and tmp are scratch (dy is consumed).
-void BackwardStack(const Stack& s, const float* x, int ldx, const std::vector<std::vector<float>>& acts, int n,
-              std::vector<float>& dy, std::vector<float>& tmp, float* dx) {
-  for (int l = static_cast<int>(s.size()) - 1; l >= 0; --l) {
-    const Layer& L = s[l];
-    if (L.tanh) TanhBackward(dy.data(), acts[l].data(), Sz(n, L.out));
-    const float* xin = l > 0 ? acts[l - 1].data() : x;
-    const int ld = l > 0 ? s[l - 1].out : ldx;
-    // gw [out, in] = dy^T [out, n] * xin [n, in]
-    cblas_sgemm(kRowMajor, kTrans, kNoTrans, L.out, L.in, n, 1.f, dy.data(), L.out, xin, ld, 0.f, L.gw, L.in);
-    ColumnSums(dy.data(), n, L.out, L.gb);
-    if (l == 0 && dx == nullptr) break;
-    float* dst = l > 0 ? (tmp.resize(Sz(n, L.in)), tmp.data()) : dx;
-    // dx [n, in] = dy [n, out] * W [out, in]
-    cblas_sgemm(kRowMajor, kNoTrans, kNoTrans, n, L.in, L.out, 1.f, dy.data(), L.out, L.w, L.in, 0.f, dst, L.in);
-    if (l > 0) dy.swap(tmp);
-  }
-}
-
-void Size(const Stack& s, int rows, std::vector<std::vector<float>>& acts) {
-  acts.resize(s.size());
-  for (size_t l = 0; l < s.size(); ++l) acts[l].resize(Sz(rows, s[l].out));
-}
 
 // Critic rows from [h, g] rows: themselves, or (central) each row followed by the other agents'
 // rows of its instance, in index order (PolicyImpl::CriticInput).
@@ -125,32 +39,6 @@ void CriticRows(const Net& net, const float* hg, int n, float* out) {
 
 }  // namespace
 
-INFOBOT_VECTOR_CLONES double GradNorm(const float* g, size_t n) {
-  double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  size_t i = 0;
-  for (; i + 8 <= n; i += 8)
-    for (int k = 0; k < 8; ++k) acc[k] += static_cast<double>(g[i + k]) * g[i + k];
-  double sum = 0;
-  for (; i < n; ++i) sum += static_cast<double>(g[i]) * g[i];
-  for (double a : acc) sum += a;
-  return std::sqrt(sum);
-}
-
-INFOBOT_VECTOR_CLONES void ClipAndRmsProp(float* __restrict params, float* __restrict grads,
-                                          float* __restrict square_avg, size_t n, double norm, double max_norm,
-                                          double lr, double alpha, double eps) {
-  const double coef = max_norm / (norm + 1e-6);
-  const float c = coef < 1.0 ? static_cast<float>(coef) : 1.f;
-  const float a = static_cast<float>(alpha), b = static_cast<float>(1.0 - alpha), e = static_cast<float>(eps),
-              l = static_cast<float>(lr);
-  for (size_t i = 0; i < n; ++i) {
-    const float g = grads[i] * c;
-    grads[i] = g;
-    const float s = a * square_avg[i] + b * g * g;
-    square_avg[i] = s;
-    params[i] -= l * g / (std::sqrt(s) + e);
-  }
-}
 void Workspace::Begin(const Net& net, int steps, int rows) {
   T_ = steps;
   N_ = rows;
@@ -164,10 +52,10 @@ void Workspace::Begin(const Net& net, int steps, int rows) {
   if (net.Z > 0) {
     hz_.resize(Sz(R_, net.D + net.Z));
     eps_.resize(Sz(R_, net.Z));
-    Size(net.encoder, R_, enc_);
-    Size(net.prior, R_, prior_);
+    SizeActivations(net.encoder, R_, enc_);
+    SizeActivations(net.prior, R_, prior_);
   }
-  Size(net.actor, R_, actor_);
+  SizeActivations(net.actor, R_, actor_);
   logp_.resize(Sz(R_, L_));
   prob_.resize(Sz(R_, L_));
   disc_.resize(Sz(R_, K_));
@@ -177,14 +65,18 @@ void Workspace::Begin(const Net& net, int steps, int rows) {
   extra_hg_.clear();
 }
 
-bool Workspace::Act(const Net& net, int t, const float* obs, const float* goal, const float* eps,
-                    const float* uniforms, const float* gauss, int32_t* discrete, float* continuous, float* kl) {
-  const int N = N_, D = net.D, G = net.G, Z = net.Z, W = D + G, row0 = t * N;
-  float* hg = hg_.data() + Sz(row0, W);
-  for (int r = 0; r < N; ++r) {
+void Workspace::SetRows(const Net& net, int t, const float* obs, const float* goal) {
+  const int D = net.D, G = net.G, W = D + G;
+  float* hg = hg_.data() + Sz(t * N_, W);
+  for (int r = 0; r < N_; ++r) {
     std::memcpy(hg + Sz(r, W), obs + Sz(r, D), sizeof(float) * D);
     if (G > 0) std::memcpy(hg + Sz(r, W) + D, goal + Sz(r, G), sizeof(float) * G);
   }
+}
+
+void Workspace::Forward(const Net& net, int t, const float* obs, const float* goal, const float* eps) {
+  const int N = N_, D = net.D, Z = net.Z, W = D + net.G, row0 = t * N;
+  SetRows(net, t, obs, goal);
   const float* actor_x = hg_.data();
   int actor_ld = W;
   float* klp = kl_.data() + row0;
@@ -196,7 +88,11 @@ bool Workspace::Act(const Net& net, int t, const float* obs, const float* goal, 
       ForwardStack(net.prior, hg_.data(), W, row0, N, prior_);  // h = the first D columns of [h, g]
       qs = prior_.back().data() + Sz(row0, 2 * Z);
     }
-    std::memcpy(eps_.data() + Sz(row0, Z), eps, sizeof(float) * Sz(N, Z));
+    float* e_keep = eps_.data() + Sz(row0, Z);
+    if (eps)
+      std::memcpy(e_keep, eps, sizeof(float) * Sz(N, Z));
+    else
+      std::fill(e_keep, e_keep + Sz(N, Z), 0.f);
     const float lo = net.min_logvar, hi = net.max_logvar;
     for (int r = 0; r < N; ++r) {
       float* row = hz_.data() + Sz(row0 + r, D + Z);
@@ -205,9 +101,9 @@ bool Workspace::Act(const Net& net, int t, const float* obs, const float* goal, 
       float sum = 0.f;
       for (int k = 0; k < Z; ++k) {
         const float mu = s[k], lv = std::clamp(s[Z + k], lo, hi);
-        row[D + k] = mu + std::exp(0.5f * lv) * eps[r * Z + k];
+        row[D + k] = eps ? mu + std::exp(0.5f * lv) * eps[r * Z + k] : mu;
         const float* q = qs ? qs + Sz(r, 2 * Z) : nullptr;
-        sum += q ? fast::GaussianKlTerm(mu, lv, q[k], std::clamp(q[Z + k], lo, hi)) : fast::StandardKlTerm(mu, lv);
+        sum += q ? GaussianKlTerm(mu, lv, q[k], std::clamp(q[Z + k], lo, hi)) : StandardKlTerm(mu, lv);
       }
       klp[r] = sum;
     }
@@ -216,13 +112,18 @@ bool Workspace::Act(const Net& net, int t, const float* obs, const float* goal, 
   } else {
     std::fill(klp, klp + N, 0.f);
   }
-  std::copy(klp, klp + N, kl);
   ForwardStack(net.actor, actor_x, actor_ld, row0, N, actor_);
   const float* a = actor_.back().data() + Sz(row0, net.actor.back().out);
   const int aw = net.actor.back().out;
+  if (L_ > 0) Linear(a, N, aw, aw, net.logits.w, net.logits.b, L_, logp_.data() + Sz(row0, L_), L_);
+  if (B_ > 0) Linear(a, N, aw, aw, net.mean.w, net.mean.b, B_, mean_.data() + Sz(row0, B_), B_);
+}
+
+bool Workspace::Sample(const Net& net, int t, const float* uniforms, const float* gauss, int32_t* discrete,
+                       float* continuous) {
+  const int N = N_, row0 = t * N;
   if (L_ > 0) {
     float* lp = logp_.data() + Sz(row0, L_);
-    fast::Linear(a, N, aw, aw, net.logits.w, net.logits.b, L_, lp, L_);
     for (int r = 0; r < N; ++r) {
       float* row = lp + Sz(r, L_);
       int off = 0;
@@ -257,8 +158,7 @@ bool Workspace::Act(const Net& net, int t, const float* obs, const float* goal, 
     }
   }
   if (B_ > 0) {
-    float* m = mean_.data() + Sz(row0, B_);
-    fast::Linear(a, N, aw, aw, net.mean.w, net.mean.b, B_, m, B_);
+    const float* m = mean_.data() + Sz(row0, B_);
     for (int r = 0; r < N; ++r)
       for (int k = 0; k < B_; ++k) {
         const float c = m[r * B_ + k] + std::exp(net.log_std[k]) * gauss[r * B_ + k];
@@ -283,17 +183,18 @@ int Workspace::AddExtra(const Net& net, const float* obs, const float* goal, int
 }
 
 const float* Workspace::Values(const Net& net, const float* next_obs, const float* next_goal) {
-  const int D = net.D, G = net.G, W = D + G, CI = net.critic_in(), rows = R_ + N_ + extra_;
+  const int D = net.D, G = net.G, W = D + G, CI = net.critic_in(), next = next_obs ? N_ : 0;
+  const int rows = R_ + next + extra_;
   critic_x_.resize(Sz(rows, CI));
   CriticRows(net, hg_.data(), R_, critic_x_.data());
-  dx_.resize(Sz(N_, W));  // the next observation's [h, g] rows (dx_ is free until Backward)
-  for (int r = 0; r < N_; ++r) {
+  dx_.resize(Sz(next, W));  // the next observation's [h, g] rows (dx_ is free until Backward)
+  for (int r = 0; r < next; ++r) {
     std::memcpy(dx_.data() + Sz(r, W), next_obs + Sz(r, D), sizeof(float) * D);
     if (G > 0) std::memcpy(dx_.data() + Sz(r, W) + D, next_goal + Sz(r, G), sizeof(float) * G);
   }
-  CriticRows(net, dx_.data(), N_, critic_x_.data() + Sz(R_, CI));
-  if (extra_ > 0) CriticRows(net, extra_hg_.data(), extra_, critic_x_.data() + Sz(R_ + N_, CI));
-  Size(net.critic, rows, critic_);
+  if (next > 0) CriticRows(net, dx_.data(), N_, critic_x_.data() + Sz(R_, CI));
+  if (extra_ > 0) CriticRows(net, extra_hg_.data(), extra_, critic_x_.data() + Sz(R_ + next, CI));
+  SizeActivations(net.critic, rows, critic_);
   ForwardStack(net.critic, critic_x_.data(), CI, 0, rows, critic_);
   return critic_.back().data();
 }
@@ -418,4 +319,4 @@ Losses Workspace::Backward(const Net& net, const float* returns, const Coefficie
   return out;
 }
 
-}  // namespace infobot::agents::fused
+}  // namespace infobot::agents::kernels

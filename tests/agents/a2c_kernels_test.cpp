@@ -1,13 +1,12 @@
-// tests/agents/fused_a2c_test.cpp — A2C's fused path (agents/fused_a2c.h) against LibTorch: the
-// hand-written gradient equals autograd's on the A2C loss for every configuration the path serves,
-// its sampler draws from the policy's distribution, and a whole fused update (rollout, rewards,
-// time-limit bootstraps, bonus, returns, clipping, RMSProp) moves the parameters as the LibTorch
-// update does on the same rollout.
+// tests/agents/kernels_a2c_test.cpp — A2C's kernel backend (agents/kernels/, a2c_kernels.cpp)
+// against LibTorch: the hand-written gradient equals autograd's on the A2C loss for every
+// configuration the kernels serve, the sampler draws from the policy's distribution, and a whole
+// update on the kernel backend (rollout, rewards, time-limit bootstraps, bonus, returns, clipping,
+// RMSProp) moves the parameters as the autograd backend does on the same rollout.
 #include <catch2/catch.hpp>
 
 #include "agents/a2c.h"
 #include "agents/explore/count.h"
-#include "agents/fast_mlp.h"
 #include "agents/policy.h"
 #include "tests/agents/learning_util.h"
 #include "tests/agents/network_configs.h"
@@ -32,9 +31,18 @@ void PushPastClamp(const torch::nn::Sequential& seq, int z) {
   last->bias[z + 1] = -60.0;
 }
 
+// Step t on the kernels: the forward pass, then the sample; the KL per row into kl [n].
+bool Act(kernels::Workspace& ws, const kernels::Net& net, int t, int n, const float* obs, const float* goal,
+         const float* eps, const float* uniforms, const float* gauss, int32_t* disc, float* cont, float* kl) {
+  ws.Forward(net, t, obs, goal, eps);
+  if (!ws.Sample(net, t, uniforms, gauss, disc, cont)) return false;
+  std::copy(ws.kl(t), ws.kl(t) + n, kl);
+  return true;
+}
+
 }  // namespace
 
-TEST_CASE("fused A2C: the hand-written gradient equals autograd's on the A2C loss", "[fused]") {
+TEST_CASE("A2C kernels: the hand-written gradient equals autograd's on the A2C loss", "[kernels]") {
   int k = 0;
   for (const auto& c : testing::NetConfigs()) {
     DYNAMIC_SECTION("config " << k++ << " " << c.bottleneck << " " << c.prior << " " << c.critic) {
@@ -52,8 +60,8 @@ TEST_CASE("fused A2C: the hand-written gradient equals autograd's on the A2C los
         if (p->bottleneck()->prior_net()) PushPastClamp(p->bottleneck()->prior_net(), o.z_dim);
       }
       GiveGradients(p);
-      fused::Net net;
-      REQUIRE(p->FusedLayout(&net));
+      kernels::Net net;
+      REQUIRE(p->KernelLayout(&net));
 
       const int T = 3, N = 8, Z = p->has_bottleneck() ? o.z_dim : 0, K = static_cast<int>(c.nvec.size()), B = c.box;
       const auto obs = torch::randn({T + 1, N, 2, 9}), goal = torch::randn({T + 1, N, c.goal});
@@ -62,16 +70,16 @@ TEST_CASE("fused A2C: the hand-written gradient equals autograd's on the A2C los
       auto disc = torch::zeros({T, N, K}, torch::kInt32);
       auto cont = torch::zeros({T, N, B});
       auto kl = torch::zeros({T, N});
-      fused::Workspace ws;
+      kernels::Workspace ws;
       ws.Begin(net, T, N);
       for (int t = 0; t < T; ++t)
-        REQUIRE(ws.Act(net, t, obs[t].contiguous().data_ptr<float>(), goal[t].contiguous().data_ptr<float>(),
+        REQUIRE(Act(ws, net, t, N, obs[t].contiguous().data_ptr<float>(), goal[t].contiguous().data_ptr<float>(),
                        eps[t].contiguous().data_ptr<float>(), uni[t].contiguous().data_ptr<float>(),
                        gauss[t].contiguous().data_ptr<float>(), disc[t].data_ptr<int32_t>(), cont[t].data_ptr<float>(),
                        kl[t].data_ptr<float>()));
       const float* values = ws.Values(net, obs[T].contiguous().data_ptr<float>(), goal[T].contiguous().data_ptr<float>());
       const auto returns = torch::randn({T * N});
-      const fused::Coefficients coef{0.5, 0.02, 0.3};
+      const kernels::Coefficients coef{0.5, 0.02, 0.3};
       const auto losses = ws.Backward(net, returns.data_ptr<float>(), coef);
       std::vector<torch::Tensor> fused_grads;
       for (auto& t : p->parameters()) fused_grads.push_back(t.grad().clone());
@@ -115,7 +123,7 @@ TEST_CASE("fused A2C: the hand-written gradient equals autograd's on the A2C los
   }
 }
 
-TEST_CASE("fused A2C: the sampler draws from the policy's distribution", "[fused]") {
+TEST_CASE("A2C kernels: the sampler draws from the policy's distribution", "[kernels]") {
   torch::manual_seed(2);
   NetworkShape shape;
   shape.obs_shape = {3};
@@ -135,15 +143,15 @@ TEST_CASE("fused A2C: the sampler draws from the policy's distribution", "[fused
     for (int j = 0; j < 7; ++j) lin->bias[j] = logits[j];
     p->named_modules()["mean"]->as<torch::nn::LinearImpl>()->bias[0] = 1.5;
   }
-  fused::Net net;
-  REQUIRE(p->FusedLayout(&net));
+  kernels::Net net;
+  REQUIRE(p->KernelLayout(&net));
   const int N = 40000;
   const auto obs = torch::randn({N, 3}), uni = torch::rand({N, 2}), gauss = torch::randn({N, 1});
   std::vector<int32_t> disc(N * 2);
   std::vector<float> cont(N), kl(N);
-  fused::Workspace ws;
+  kernels::Workspace ws;
   ws.Begin(net, 1, N);
-  REQUIRE(ws.Act(net, 0, obs.data_ptr<float>(), nullptr, nullptr, uni.data_ptr<float>(), gauss.data_ptr<float>(),
+  REQUIRE(Act(ws, net, 0, N, obs.data_ptr<float>(), nullptr, nullptr, uni.data_ptr<float>(), gauss.data_ptr<float>(),
                  disc.data(), cont.data(), kl.data()));
   const int off[2] = {0, 3}, n[2] = {3, 4};
   for (int k = 0; k < 2; ++k) {
@@ -168,7 +176,7 @@ TEST_CASE("fused A2C: the sampler draws from the policy's distribution", "[fused
     p->named_modules()["actor.0"]->as<torch::nn::LinearImpl>()->weight.fill_(std::numeric_limits<float>::quiet_NaN());
     p->named_modules()["logits"]->as<torch::nn::LinearImpl>()->weight.fill_(0.5);
   }
-  CHECK_FALSE(ws.Act(net, 0, obs.data_ptr<float>(), nullptr, nullptr, uni.data_ptr<float>(), gauss.data_ptr<float>(),
+  CHECK_FALSE(Act(ws, net, 0, N, obs.data_ptr<float>(), nullptr, nullptr, uni.data_ptr<float>(), gauss.data_ptr<float>(),
                      disc.data(), cont.data(), kl.data()));
 }
 
@@ -200,7 +208,7 @@ Run Train(const std::string& scenario, const Json& params, bool fused, const Net
   o.common.beta = 0.05;
   A2C a2c(env, policy, o);
   if (bonus) a2c.SetBonus(std::make_shared<CountBonus>(0.1));
-  CHECK(a2c.Fusable() == fused);
+  CHECK(a2c.UsesKernels() == fused);
   Run run;
   for (int u = 0; u < updates; ++u) {
     const auto st = a2c.Update();
@@ -214,7 +222,7 @@ Run Train(const std::string& scenario, const Json& params, bool fused, const Net
 
 }  // namespace
 
-TEST_CASE("fused A2C: a whole update moves the parameters as the LibTorch update does", "[fused]") {
+TEST_CASE("A2C kernels: a whole update moves the parameters as the LibTorch update does", "[kernels]") {
   struct Case {
     const char* scenario;
     Json params;
@@ -247,7 +255,7 @@ TEST_CASE("fused A2C: a whole update moves the parameters as the LibTorch update
 }
 
 namespace {
-// An update extension that adds nothing: its presence alone sends A2C to the LibTorch update.
+// An update extension that adds nothing: its presence alone sends A2C to the autograd backend.
 struct NoExtension : UpdateExtension {
   bool NeedsLabels() const override { return false; }
   void Prepare(PolicyImpl&, const Rollout&, PolicyOutput*) override {}
@@ -255,27 +263,35 @@ struct NoExtension : UpdateExtension {
 };
 }  // namespace
 
-TEST_CASE("fused A2C: taken only where it applies", "[fused]") {
+TEST_CASE("A2C kernels: the backend is taken only where it applies, and kept", "[kernels]") {
   auto s = scenarios::MakeScenario("particles/reference");
   scenarios::VectorEnv env(s, 2, 1);
   {
     Policy policy(testing::ShapeOf(env), NetworkOptions{});
     A2C a2c(env, policy, A2COptions{});
-    CHECK(a2c.Fusable());
+    CHECK(a2c.UsesKernels());
     a2c.SetExtension(std::make_shared<NoExtension>());  // comm/'s losses, for one
-    CHECK_FALSE(a2c.Fusable());
+    CHECK_FALSE(a2c.UsesKernels());
+    a2c.Update();
+    CHECK_FALSE(a2c.UsesKernels());
+  }
+  {
+    Policy policy(testing::ShapeOf(env), NetworkOptions{});
+    A2C a2c(env, policy, A2COptions{});
+    a2c.Update();
+    CHECK(a2c.UsesKernels());
   }
   {
     Policy policy(testing::ShapeOf(env), NetworkOptions{}, /*kernels=*/false);  // agent.fast false
     A2C a2c(env, policy, A2COptions{});
-    CHECK_FALSE(a2c.Fusable());
+    CHECK_FALSE(a2c.UsesKernels());
   }
   {
     NetworkOptions gru;
     gru.body = "gru";
     Policy policy(testing::ShapeOf(env), gru);
     A2C a2c(env, policy, A2COptions{});
-    CHECK_FALSE(a2c.Fusable());
+    CHECK_FALSE(a2c.UsesKernels());
     CHECK_NOTHROW(a2c.Update());
   }
 }
