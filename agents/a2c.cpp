@@ -74,8 +74,9 @@ UpdateStats A2C::Update() {
       stats.bonus += b.mean().item<double>() / T;
       for (int i = 0; i < N; ++i) r[i] += b.data_ptr<float>()[i];
     }
-    if (std::any_of(env_.truncated(), env_.truncated() + env_.num_envs(), [](uint8_t x) { return x != 0; }))
-      backend_->Truncated(t);  // bootstrapped in step 2 from the final observation
+    bool time_limit = false;
+    for (int e = 0; e < env_.num_envs(); ++e) time_limit = time_limit || env_.TimeLimitEnd(e);
+    if (time_limit) backend_->Truncated(t);  // bootstrapped in step 2 from the final observation
     backend_->Advance(t, done);
     env_steps_ += env_.num_envs();
     stats.seconds_forward += Since(t0);

@@ -42,8 +42,8 @@ class A2C : public Trainer {
     // Step t: acts on the current observation, writing the environment's action buffers (the box
     // part clamped to finite bounds), and the bottleneck's KL per row into kl [N].
     virtual void Act(int t, float* kl) = 0;
-    // After environment step t, when some instance ended by its time limit (env.truncated()):
-    // the value of its final observation will be bootstrapped.
+    // After environment step t, when some instance's episode ended by the time limit alone
+    // (VectorEnv::TimeLimitEnd): the value of its final observation will be bootstrapped.
     virtual void Truncated(int t) = 0;
     // After environment step t: done [N] (1 where the row's episode ended); the environment's
     // current observation is the next step's.

@@ -50,7 +50,7 @@ class A2C::AutogradBackend : public A2C::Backend {
     const auto final_obs = a.io_.FinalObs();
     const auto v = a.policy_->InferValue(final_obs, a.Filtered(final_obs, a.CurrentFinalGoal(), a.hidden_, false),
                                          a.hidden_);
-    truncated_value_[t] = (v * a.io_.Truncated()).to(torch::kFloat32).contiguous();
+    truncated_value_[t] = (v * a.io_.TimeLimitEnd()).to(torch::kFloat32).contiguous();
   }
 
   void Advance(int, const float* done) override {

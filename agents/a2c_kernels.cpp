@@ -53,7 +53,7 @@ class A2C::KernelBackend : public A2C::Backend {
     const scenarios::VectorEnv& env = a2c_.env_;
     const int A = env.info().num_agents(), D = net_.D, G = net_.G;
     for (int e = 0; e < env.num_envs(); ++e)
-      if (env.truncated()[e]) {
+      if (env.TimeLimitEnd(e)) {
         const float* obs = env.final_obs() + static_cast<size_t>(e) * A * D;
         const float* goal = G > 0 ? env.final_goal() + static_cast<size_t>(e) * A * G : nullptr;
         truncated_.emplace_back(t * N_ + e * A, ws_.AddExtra(net_, obs, goal, A));

@@ -61,6 +61,7 @@ torch::Tensor PerAgent(const uint8_t* flags, int B, int A) {
 
 torch::Tensor EnvTensors::Terminated() const { return PerAgent(env_.terminated(), env_.num_envs(), agents_); }
 torch::Tensor EnvTensors::Truncated() const { return PerAgent(env_.truncated(), env_.num_envs(), agents_); }
+torch::Tensor EnvTensors::TimeLimitEnd() const { return Truncated() * (1.0 - Terminated()); }
 torch::Tensor EnvTensors::Done() const { return PerAgent(env_.episode_done(), env_.num_envs(), agents_); }
 torch::Tensor EnvTensors::Labels() const {
   const int64_t L = static_cast<int64_t>(env_.info().label_names.size());

@@ -40,6 +40,9 @@ class EnvTensors {
   torch::Tensor Reward() const;     // [N]
   torch::Tensor Terminated() const; // [N] float 0/1 (instance flag repeated per agent)
   torch::Tensor Truncated() const;
+  // [N] 1 where the time limit alone ended the episode (VectorEnv::TimeLimitEnd): the rows whose
+  // final observation's value is bootstrapped.
+  torch::Tensor TimeLimitEnd() const;
   torch::Tensor Done() const;       // terminated or truncated
   torch::Tensor Labels() const;     // [N, L] int64: the scenario's labels of each row's current state (-1: none)
   void WriteActions(const torch::Tensor& discrete, const torch::Tensor& continuous);

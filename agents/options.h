@@ -127,8 +127,8 @@ struct AgentConfig {
   scenarios::Params options;
   BonusOptions bonus;
   CommOptions comm;
-  // The raw-kernel paths for the mlp body (PolicyImpl::Infer, agents/fast_mlp.h; A2C's fused
-  // update, agents/fused_a2c.h): the same networks and losses without LibTorch's per-operator
+  // The raw-buffer kernels for the mlp body (agents/kernels/: PolicyImpl::Infer and A2C's kernel
+  // backend, a2c.h): the same networks and losses without LibTorch's per-operator
   // overhead, several times faster. false runs LibTorch throughout: for ruling these paths out when
   // a result looks wrong. The two draw their random numbers differently, so a seed gives another
   // trajectory on each.

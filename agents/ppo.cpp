@@ -68,7 +68,7 @@ UpdateStats PPO::Update() {
     env_.Step();
     auto r = io_.Reward();
     const auto done = io_.Done();
-    const auto truncated = io_.Truncated();
+    const auto truncated = io_.TimeLimitEnd();  // bootstrapped: ended by the time limit alone
     io_.CollectEpisodes(&episode_log_, common_.episode_window, &episodes_);
     stats.seconds_env += Since(t0);
 

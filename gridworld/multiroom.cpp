@@ -102,7 +102,9 @@ class MultiRoomEnv : public GridEnv {
       for (int y = r.y + 1; y < r.y + r.h - 1; ++y)
         for (int x = r.x + 1; x < r.x + r.w - 1; ++x) room_of_[y * G + x] = static_cast<int8_t>(k);
       if (k > 0) {
-        int color = Rand(0, kNumColors - 1);  // five choices: skip the previous door's colour
+        // MiniGrid's draw: uniform over the six colours for the first door, over the five other
+        // than the previous door's after it (drawn among five, then stepped over the previous).
+        int color = Rand(0, prev_color >= 0 ? kNumColors - 2 : kNumColors - 1);
         if (prev_color >= 0 && color >= prev_color) ++color;
         m_.grid.Set(r.entry_x, r.entry_y, MakeDoor(static_cast<uint8_t>(color), kDoorClosed));
         room_of_[r.entry_y * G + r.entry_x] = static_cast<int8_t>(k);

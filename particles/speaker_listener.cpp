@@ -80,7 +80,7 @@ class SpeakerListenerEnv : public scenarios::Env {
     const float dx = p[2 * kListener] - p[2 * (2 + goal_)], dy = p[2 * kListener + 1] - p[2 * (2 + goal_) + 1];
     const float d2 = dx * dx + dy * dy;
     distance_sum_ += std::sqrt(d2);
-    io.reward[0] = io.reward[1] = -d2;
+    io.reward[0] = io.reward[1] = -2.f * d2;  // each agent's -d2, summed: MPE's world is collaborative
     io.metrics[0] = std::sqrt(d2);
     io.metrics[1] = distance_sum_ / static_cast<float>(steps_);
     Write(io);

@@ -3,8 +3,11 @@
 // A static speaker (agent 0, "speaker") sees the colour of the goal landmark and can only talk; a
 // listener (agent 1, "listener") moves but is silent, and must reach the landmark the speaker names.
 // Three landmarks (MPE's colours for this scenario), radius 0.04; agents radius 0.075; vocabulary 3.
-// Reward, every step, to both agents: - || p_listener - p_goal ||^2 (MPE's reward; the world is not
-// collaborative, so it is not summed). No termination; truncated at `max_steps` (25).
+// Reward, every step, to both agents: -2 || p_listener - p_goal ||^2. MPE's reward() gives each
+// agent -d^2, and MPE marks this world collaborative (world.collaborative in
+// simple_speaker_listener.py's current version), so its environment gives every agent the sum over
+// the agents (shared_reward, multiagent/environment.py). Older MPE commits, without the flag, and
+// PettingZoo, which ignores it, give each agent -d^2. No termination; truncated at `max_steps` (25).
 //
 //   speaker   observation [0, 3): the goal landmark's colour (RGB); actions MultiDiscrete{V}
 //             (V + 1 with `silence`); goal channel empty.

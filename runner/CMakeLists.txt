@@ -9,6 +9,7 @@ add_library(infobot_runner STATIC
   run_files.cpp
   report.cpp
   launcher.cpp
+  process.cpp
 )
 target_link_libraries(infobot_runner PUBLIC infobot_scenarios infobot_render infobot_agent_options)
 

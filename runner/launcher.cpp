@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "runner/process.h"
 #include "runner/report.h"
 #include "runner/run_files.h"
 
@@ -392,8 +393,7 @@ void ReportAndPlot(const fs::path& root, const LaunchOptions& o, std::ostream& o
   out << "\n" << rep.markdown << "\nwrote " << rep.markdown_path << " and " << rep.csv_path << "\n";
   out.flush();
   if (!o.plot_script.empty() && fs::exists(o.plot_script)) {
-    const std::string cmd = "/usr/bin/python3 '" + o.plot_script + "' '" + root.string() + "' >/dev/null 2>&1";
-    if (std::system(cmd.c_str()) == 0)
+    if (RunProgram({"/usr/bin/python3", o.plot_script, root.string()}, /*quiet=*/true) == 0)
       out << "plots in " << (root / "plots").string() << "\n";
     else
       out << "plots skipped (scripts/plot needs Debian's python3-matplotlib: scripts/setup installs it)\n";

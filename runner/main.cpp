@@ -26,6 +26,7 @@
 #include "runner/catalogue.h"
 #include "runner/experiment.h"
 #include "runner/launcher.h"
+#include "runner/process.h"
 #include "runner/render_run.h"
 #include "runner/report.h"
 #include "runner/run_files.h"
@@ -213,8 +214,7 @@ void Report(const std::string& dir, const std::string& plot_script) {
   const auto r = infobot::runner::WriteReport(dir);
   std::cout << r.markdown << "\nwrote " << r.markdown_path << " and " << r.csv_path << "\n";
   std::cout.flush();
-  const std::string cmd = "/usr/bin/python3 '" + plot_script + "' '" + dir + "'";
-  if (std::system(cmd.c_str()) != 0)
+  if (infobot::runner::RunProgram({"/usr/bin/python3", plot_script, dir}, /*quiet=*/false) != 0)
     std::cerr << "infobot: plots skipped (scripts/plot needs Debian's python3-matplotlib: scripts/setup installs it)\n";
 }
 

@@ -99,7 +99,7 @@ void VectorEnv::Step() {
     float r = 0.f;
     for (int a = 0; a < agents_n_; ++a) r += io.reward[a];
     running_return_[i] += r / static_cast<float>(agents_n_);
-    const bool trunc = !term && limit > 0 && elapsed_[i] >= limit;
+    const bool trunc = limit > 0 && elapsed_[i] >= limit;  // also when term (Gymnasium's convention)
     terminated_[i] = term;
     truncated_[i] = trunc;
     episode_done_[i] = term || trunc;

@@ -10,8 +10,12 @@
 // observation of the next episode, and final_obs()/final_goal() hold the last observation of the
 // ended episode (for bootstrapping a truncated episode). episode_done() marks the instances whose
 // episode ended on this step, with episode_return() (sum of rewards, mean over agents),
-// episode_length() and episode_metrics() describing the ended episode. terminated wins over
-// truncated: they are never both set.
+// episode_length() and episode_metrics() describing the ended episode.
+//
+// Gymnasium's (and MiniGrid's) convention: truncated is set whenever the step reaches the episode
+// limit, so an episode that terminates on its last allowed step is terminated AND truncated.
+// Learners bootstrap from final_obs() only where the time limit alone ended the episode
+// (TimeLimitEnd: truncated and not terminated).
 #pragma once
 
 #include <algorithm>
@@ -49,6 +53,9 @@ class VectorEnv {
   const float* reward() const { return reward_.data(); }          // [B][agents]
   const uint8_t* terminated() const { return terminated_.data(); }
   const uint8_t* truncated() const { return truncated_.data(); }
+  // Instance i's episode ended on this step by the time limit alone: the value of final_obs()
+  // is bootstrapped there, never where the episode terminated.
+  bool TimeLimitEnd(int i) const { return truncated_[i] != 0 && terminated_[i] == 0; }
   const uint8_t* episode_done() const { return episode_done_.data(); }
   const float* episode_return() const { return episode_return_.data(); }
   const int32_t* episode_length() const { return episode_length_.data(); }

@@ -171,5 +171,23 @@ now=$($py -c "import json; print(json.load(open('$sum'))['env_steps'])")
 "$bin" run exp.json --variant basline >v.out 2>v.err; rc=$?
 [ $rc = 2 ] && grep -q 'did you mean "baseline"' v.err && ok variant-typo || bad variant-typo v.err
 
+# 8. Paths reach child processes (the plot script) as arguments, never through a shell: quotes,
+#    $( ), backquotes and ; in the output folder and in `report`'s folder are only characters.
+cat >tiny.json <<'JSON'
+{"name": "tiny", "scenario": {"name": "gridworld/tmaze"}, "budget": {"env_steps": 800, "num_envs": 4},
+ "agent": {"network": {"actor_hidden": [8], "critic_hidden": [8]}}, "evaluation": {"episodes": 4}, "seeds": 1}
+JSON
+weird='o'"'"'$(touch PWNED1)'"'"'`touch PWNED2`; touch PWNED3 "x'
+"$bin" run tiny.json --out "$weird" >w.out 2>w.err; rc=$?
+"$bin" report "$weird/tiny" >w2.out 2>w2.err; rc2=$?
+if [ $rc = 0 ] && [ $rc2 = 0 ] && [ -s "$weird/tiny/report.md" ] && ! ls PWNED* "$weird"/PWNED* >/dev/null 2>&1; then
+  ok shell-metacharacters
+else
+  bad "shell-metacharacters (rc $rc, $rc2; $(ls -d PWNED* 2>/dev/null))" w.out w.err w2.err
+fi
+if $py -c "import matplotlib" 2>/dev/null; then
+  [ -s "$weird/tiny/plots/return.png" ] && ok plots-weird-path || bad plots-weird-path w.out
+fi
+
 if [ $fail = 0 ]; then echo "run: all passed"; fi
 exit $fail

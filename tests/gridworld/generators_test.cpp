@@ -131,38 +131,81 @@ TEST_CASE("multiroom: every level is a connected chain of N rooms, doors never o
   }
 }
 
+namespace {
+// The colours of a MultiRoom level's doors in chain order (by BFS distance from the agent).
+std::vector<int> DoorColours(const std::string& params, int seed) {
+  One o("gridworld/multiroom", params, seed);
+  const Grid& g = o.grid().state().grid;
+  std::vector<std::pair<int, int>> order;  // (distance, colour)
+  std::vector<int> dist(625, -1);
+  std::deque<int> q{o.grid().state().agent_y * 25 + o.grid().state().agent_x};
+  dist[q.front()] = 0;
+  while (!q.empty()) {
+    const int k = q.front();
+    q.pop_front();
+    const int x = k % 25, y = k / 25;
+    if (g.Get(x, y).type == kDoor) order.push_back({dist[k], g.Get(x, y).color});
+    const int nb[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
+    for (auto& n : nb)
+      if (g.Inside(n[0], n[1]) && dist[n[1] * 25 + n[0]] < 0 && !IsWall(g, n[0], n[1])) {
+        dist[n[1] * 25 + n[0]] = dist[k] + 1;
+        q.push_back(n[1] * 25 + n[0]);
+      }
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<int> colours;
+  for (const auto& d : order) colours.push_back(d.second);
+  return colours;
+}
+}  // namespace
+
 TEST_CASE("multiroom: door colours change from door to door, the goal channel points at the goal", "[gridworld][multiroom]") {
   One one("gridworld/multiroom", R"({"num_rooms": 6, "max_room_size": 6, "goal_channel": "relative"})", 3);
   const GridEnv& e = one.grid();
   CHECK(one.goal[0] == Approx((e.target_x() - e.state().agent_x) / 25.0));
   CHECK(one.goal[1] == Approx((e.target_y() - e.state().agent_y) / 25.0));
-  // Walk the chain from the agent: each door met is of a different colour than the previous one.
   int same = 0, doors = 0;
   for (int seed = 0; seed < 300; ++seed) {
-    One o("gridworld/multiroom", R"({"num_rooms": 6, "max_room_size": 6})", seed);
-    const Grid& g = o.grid().state().grid;
-    // Doors in order of BFS distance from the agent along the chain.
-    std::vector<std::pair<int, int>> order;  // (distance, colour)
-    std::vector<int> dist(625, -1);
-    std::deque<int> q{o.grid().state().agent_y * 25 + o.grid().state().agent_x};
-    dist[q.front()] = 0;
-    while (!q.empty()) {
-      const int k = q.front();
-      q.pop_front();
-      const int x = k % 25, y = k / 25;
-      if (g.Get(x, y).type == kDoor) order.push_back({dist[k], g.Get(x, y).color});
-      const int nb[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
-      for (auto& n : nb)
-        if (g.Inside(n[0], n[1]) && dist[n[1] * 25 + n[0]] < 0 && !IsWall(g, n[0], n[1])) {
-          dist[n[1] * 25 + n[0]] = dist[k] + 1;
-          q.push_back(n[1] * 25 + n[0]);
-        }
-    }
-    std::sort(order.begin(), order.end());
-    for (size_t i = 1; i < order.size(); ++i, ++doors) same += order[i].second == order[i - 1].second;
+    const auto c = DoorColours(R"({"num_rooms": 6, "max_room_size": 6})", seed);
+    for (size_t i = 1; i < c.size(); ++i, ++doors) same += c[i] == c[i - 1];
   }
   CHECK(doors > 1000);
   CHECK(same == 0);
+}
+
+// MiniGrid's rule (multiroom.py): the first door's colour is uniform over COLOR_NAMES (six), every
+// later door's uniform over the five colours other than the previous door's.
+TEST_CASE("multiroom: every door's colour follows MiniGrid's draw, value by value", "[gridworld][multiroom]") {
+  std::vector<int> first(kNumColors, 0);
+  std::vector<std::vector<int>> next(kNumColors, std::vector<int>(kNumColors, 0));
+  int levels = 0, outside = 0;
+  for (int seed = 0; seed < 2400; ++seed) {
+    const auto c = DoorColours(R"({"num_rooms": 6, "max_room_size": 6})", seed);
+    if (c.empty()) continue;
+    ++levels;
+    for (int v : c) outside += v < 0 || v >= kNumColors;
+    if (outside > 0) break;
+    ++first[c[0]];
+    for (size_t i = 1; i < c.size(); ++i) ++next[c[i - 1]][c[i]];
+  }
+  REQUIRE(outside == 0);  // no colour id outside MiniGrid's six (id 6 would read as the "open" state)
+  REQUIRE(levels > 2000);
+  for (int v = 0; v < kNumColors; ++v) {
+    INFO("first door, colour " << v);
+    CHECK(static_cast<double>(first[v]) / levels == Approx(1.0 / 6).margin(0.03));
+  }
+  for (int p = 0; p < kNumColors; ++p) {
+    int total = 0;
+    for (int v = 0; v < kNumColors; ++v) total += next[p][v];
+    REQUIRE(total > 1000);
+    for (int v = 0; v < kNumColors; ++v) {
+      INFO("previous colour " << p << ", next colour " << v << ": " << next[p][v] << " of " << total);
+      if (v == p)
+        CHECK(next[p][v] == 0);
+      else
+        CHECK(static_cast<double>(next[p][v]) / total == Approx(0.2).margin(0.04));
+    }
+  }
 }
 
 TEST_CASE("multiroom: an impossible chain is a clear configuration error", "[gridworld][multiroom]") {

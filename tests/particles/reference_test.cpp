@@ -162,7 +162,10 @@ TEST_CASE("particles/speaker_listener: MPE's roles, observation and reward", "[p
   const float* listener = env.obs() + 3;
   CHECK(listener[0] == Approx(0.5f).margin(1e-6));
   const double dx = listener[2 + 2 * goal], dy = listener[3 + 2 * goal];
-  CHECK(env.reward()[0] == Approx(-(dx * dx + dy * dy)).epsilon(1e-5));
+  // MPE: each agent's reward() is -d^2 of the listener to the goal; the world is collaborative
+  // (shared_reward in multiagent/environment.py), so every agent gets the sum over the two agents.
+  const double per_agent = -(dx * dx + dy * dy);
+  CHECK(env.reward()[0] == Approx(2 * per_agent).epsilon(1e-5));
   CHECK(env.reward()[1] == env.reward()[0]);
   CHECK(env.goal()[2] == 1.f);  // the listener heard symbol 2
   CHECK(env.goal()[0] == 0.f);

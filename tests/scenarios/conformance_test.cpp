@@ -112,9 +112,9 @@ TEST_CASE("conformance: every registered scenario", "[conformance]") {
               }
             }
             ++expected_elapsed[i];
-            REQUIRE_FALSE((env.terminated()[i] && env.truncated()[i]));
+            REQUIRE(env.TimeLimitEnd(i) == (env.truncated()[i] && !env.terminated()[i]));
             REQUIRE(env.episode_done()[i] == (env.terminated()[i] || env.truncated()[i]));
-            if (env.truncated()[i]) REQUIRE(expected_elapsed[i] == in.max_episode_steps);
+            REQUIRE(bool(env.truncated()[i]) == (expected_elapsed[i] == in.max_episode_steps));
             REQUIRE(expected_elapsed[i] <= in.max_episode_steps);
             if (env.episode_done()[i]) {
               REQUIRE(env.episode_length()[i] == expected_elapsed[i]);

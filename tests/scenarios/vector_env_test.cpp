@@ -41,7 +41,7 @@ TEST_CASE("truncation at max_episode_steps, with the same-step auto-reset", "[ve
   CHECK(std::vector<float>(env.obs(), env.obs() + n) == first);
 }
 
-TEST_CASE("a terminated episode is never also truncated", "[vector_env]") {
+TEST_CASE("an episode that terminates on its last allowed step is terminated and truncated", "[vector_env]") {
   // corridor 1, arm 1, max_steps 2: up then left reaches an end on the last allowed step.
   auto s = MakeScenario("gridworld/tmaze", Json::parse(R"({"corridor_length": 1, "arm_length": 1, "max_steps": 2})"));
   VectorEnv env(s, 1, 3);
@@ -51,6 +51,7 @@ TEST_CASE("a terminated episode is never also truncated", "[vector_env]") {
   env.discrete_actions()[0] = 3;
   env.Step();
   CHECK(env.terminated()[0]);
-  CHECK_FALSE(env.truncated()[0]);
+  CHECK(env.truncated()[0]);  // Gymnasium's and MiniGrid's convention
+  CHECK_FALSE(env.TimeLimitEnd(0));  // not bootstrapped: the episode did end
   CHECK(env.episode_length()[0] == 2);
 }
