@@ -211,21 +211,34 @@ void GridEnv::SaveState(scenarios::StateWriter& w) const {
   SaveExtra(w);
 }
 
+namespace {
+// A cell whose type, colour and state are MiniGrid's (the padding byte zero).
+Cell GetCell(scenarios::StateReader& r, const char* field) {
+  const Cell c = r.Get<Cell>();
+  if (c.type >= kNumObjectIds || c.color >= kNumColors || c.state >= kNumStates || c.pad != 0)
+    scenarios::StateReader::Refuse(field, "type " + std::to_string(c.type) + ", colour " + std::to_string(c.color) +
+                                              ", state " + std::to_string(c.state) + " (MiniGrid has " +
+                                              std::to_string(kNumObjectIds) + " types, " + std::to_string(kNumColors) +
+                                              " colours, " + std::to_string(kNumStates) + " states)");
+  return c;
+}
+}  // namespace
+
 void GridEnv::LoadState(scenarios::StateReader& r) {
   const int w = r.Get<int>(), h = r.Get<int>();
   if (w <= 0 || h <= 0 || w > options().width || h > options().height)
     throw RuntimeError("grid state of " + std::to_string(w) + "x" + std::to_string(h) +
                        " does not fit this scenario (a checkpoint of another level size?)");
   m_.grid.Resize(w, h);
-  for (Cell& c : m_.grid.cells()) c = r.Get<Cell>();
-  m_.agent_x = r.Get<int>();
-  m_.agent_y = r.Get<int>();
-  m_.agent_dir = r.Get<int>();
-  m_.carrying = r.Get<Cell>();
-  m_.step_count = r.Get<int>();
-  target_x_ = r.Get<int>();
-  target_y_ = r.Get<int>();
-  target_ = r.Get<Cell>();
+  for (Cell& c : m_.grid.cells()) c = GetCell(r, "grid cell");
+  m_.agent_x = r.GetIn("grid agent x", 0, w - 1);
+  m_.agent_y = r.GetIn("grid agent y", 0, h - 1);
+  m_.agent_dir = r.GetIn("grid agent direction", 0, 3);
+  m_.carrying = GetCell(r, "carried object");
+  m_.step_count = r.GetIn("grid step count", 0, 1 << 30);
+  target_x_ = r.GetIn("grid target x", -1, w - 1);
+  target_y_ = r.GetIn("grid target y", -1, h - 1);
+  target_ = GetCell(r, "grid target object");
   r.GetRng(rng_);
   LoadExtra(r);
 }

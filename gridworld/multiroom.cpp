@@ -140,8 +140,8 @@ class MultiRoomEnv : public GridEnv {
     w.Put(reached_);
   }
   void LoadExtra(scenarios::StateReader& r) override {
-    for (int8_t& k : room_of_) k = r.Get<int8_t>();
-    reached_ = r.Get<int>();
+    for (int8_t& k : room_of_) k = r.GetIn<int8_t>("multiroom room index", -1, static_cast<int8_t>(std::min(spec_.num_rooms - 1, 127)));
+    reached_ = r.GetIn("multiroom rooms reached", 0, spec_.num_rooms);
   }
 
  private:

@@ -119,12 +119,14 @@ class PacManEnv : public scenarios::Env {
     w.PutRng(rng_);
   }
   void LoadState(scenarios::StateReader& r) override {
-    for (uint8_t& c : wall_) c = r.Get<uint8_t>();
-    x_ = r.Get<int>();
-    y_ = r.Get<int>();
-    gx_ = r.Get<int>();
-    gy_ = r.Get<int>();
-    steps_ = r.Get<int>();
+    const int T = spec_.tiles;
+    for (uint8_t& c : wall_) c = r.GetIn<uint8_t>("pacman wall flag", 0, 1);
+    x_ = r.GetIn("pacman agent x", 0, T - 1);
+    y_ = r.GetIn("pacman agent y", 0, T - 1);
+    if (wall_[y_ * T + x_]) scenarios::StateReader::Refuse("pacman agent cell", "a wall");
+    gx_ = r.GetIn("pacman goal x", 0, T - 1);
+    gy_ = r.GetIn("pacman goal y", 0, T - 1);
+    steps_ = r.GetIn("pacman step count", 0, 1 << 30);
     r.GetRng(rng_);
   }
 

@@ -146,9 +146,11 @@ class TMazeEnv : public scenarios::Env {
     w.PutRng(rng_);
   }
   void LoadState(scenarios::StateReader& r) override {
-    x_ = r.Get<int>();
-    y_ = r.Get<int>();
-    side_ = r.Get<int>();
+    x_ = r.GetIn("tmaze agent x", 0, 2 * spec_.arm_);
+    y_ = r.GetIn("tmaze agent y", 0, spec_.corridor_);
+    if (spec_.CellIndex(x_, y_) < 0)
+      scenarios::StateReader::Refuse("tmaze agent cell", "(" + std::to_string(x_) + ", " + std::to_string(y_) + "), a wall");
+    side_ = r.GetIn("tmaze goal side", 0, 1);
     r.GetRng(rng_);
   }
   // The agent's cell (for decision-state maps and tests).

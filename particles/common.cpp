@@ -73,9 +73,9 @@ void SaveWorld(const World& w, scenarios::StateWriter& out) {
 void LoadWorld(World& w, scenarios::StateReader& in) {
   for (int i = 0; i < w.num_bodies(); ++i) {
     float v[4];
-    for (int k = 0; k < 2; ++k) {
-      v[k] = in.Get<float>();
-      v[2 + k] = in.Get<float>();
+    for (int k = 0; k < 2; ++k) {  // far beyond any arena, but keeps Box2D's arithmetic finite
+      v[k] = in.GetFinite("particle position", 1e6f);
+      v[2 + k] = in.GetFinite("particle velocity", 1e6f);
     }
     w.Set(i, v[0], v[1], v[2], v[3]);
   }

@@ -191,19 +191,19 @@ class MordatchEnv : public scenarios::Env {
     const Mordatch& s = spec_;
     LoadWorld(world_, r);
     for (int l = 0; l < s.m; ++l) {
-      colour_[l] = r.Get<int>();
-      shape_[l] = r.Get<int>();
+      colour_[l] = r.GetIn("mordatch landmark colour", 0, s.colours - 1);
+      shape_[l] = r.GetIn("mordatch landmark shape", 0, s.shapes - 1);
     }
     for (int k = 0; k < s.n; ++k) {
-      goals_[k].type = r.Get<int>();
-      goals_[k].target = r.Get<int>();
-      goals_[k].landmark = r.Get<int>();
-      gaze_[k] = r.Get<float>();
-      said_[k] = r.Get<int32_t>();
-      spoke_to_any_[k] = r.Get<bool>();
+      goals_[k].type = r.GetIn("mordatch goal type", 0, 2);
+      goals_[k].target = r.GetIn("mordatch goal's agent", 0, s.n - 1);
+      goals_[k].landmark = r.GetIn("mordatch goal's landmark", -1, s.m - 1);
+      gaze_[k] = r.GetFinite("mordatch gaze", 1e6f);
+      said_[k] = r.GetIn<int32_t>("mordatch utterance", -1, s.vocab - 1);
+      spoke_to_any_[k] = r.GetIn<uint8_t>("mordatch spoke flag", 0, 1) != 0;
     }
-    steps_ = r.Get<int>();
-    for (float& v : sums_) v = r.Get<float>();
+    steps_ = r.GetIn("mordatch step count", 0, 1 << 30);
+    for (float& v : sums_) v = r.GetFinite("mordatch metric sum", 1e30f);
     r.GetRng(rng_);
   }
 

@@ -107,11 +107,11 @@ class ReferenceEnv : public scenarios::Env {
   void LoadState(scenarios::StateReader& r) override {
     LoadWorld(world_, r);
     for (int k = 0; k < kAgents; ++k) {
-      target_[k] = r.Get<int>();
-      said_[k] = r.Get<int32_t>();
+      target_[k] = r.GetIn("reference target landmark", 0, kLandmarks - 1);
+      said_[k] = r.GetIn<int32_t>("reference utterance", -1, spec_.vocab - 1);
     }
-    steps_ = r.Get<int>();
-    distance_sum_ = r.Get<float>();
+    steps_ = r.GetIn("reference step count", 0, 1 << 30);
+    distance_sum_ = r.GetFinite("reference distance sum", 1e30f);
     r.GetRng(rng_);
   }
 

@@ -97,10 +97,10 @@ class SpeakerListenerEnv : public scenarios::Env {
   }
   void LoadState(scenarios::StateReader& r) override {
     LoadWorld(world_, r);
-    goal_ = r.Get<int>();
-    said_[0] = r.Get<int32_t>();
-    steps_ = r.Get<int>();
-    distance_sum_ = r.Get<float>();
+    goal_ = r.GetIn("speaker_listener goal landmark", 0, kLandmarks - 1);
+    said_[0] = r.GetIn<int32_t>("speaker_listener utterance", -1, spec_.vocab - 1);
+    steps_ = r.GetIn("speaker_listener step count", 0, 1 << 30);
+    distance_sum_ = r.GetFinite("speaker_listener distance sum", 1e30f);
     r.GetRng(rng_);
   }
 

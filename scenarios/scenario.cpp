@@ -39,6 +39,11 @@ void StateReader::Need(size_t n) const {
     throw RuntimeError("environment state is shorter than this scenario's (a checkpoint of another scenario?)");
 }
 
+void StateReader::Refuse(const std::string& field, const std::string& what) {
+  throw RuntimeError("environment state: " + field + " is " + what +
+                     " (a damaged checkpoint, or one of another scenario or version)");
+}
+
 Registry& Registry::Get() {
   static Registry* registry = new Registry();  // never destroyed: safe during static destruction
   return *registry;

@@ -17,6 +17,7 @@
 // and the .cpp in its folder's CMake list.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <functional>
@@ -79,7 +80,9 @@ struct ScenarioInfo {
 };
 
 // Byte streams for Env::SaveState / LoadState. Reading past the end, or a size mismatch, is a
-// RuntimeError (a checkpoint from another scenario or version).
+// RuntimeError (a checkpoint from another scenario or version). Every LoadState validates what it
+// reads (positions inside the level, enums and indices in range, finite floats) with GetIn /
+// GetFinite, so a damaged or foreign state is refused by name instead of stepping out of bounds.
 class StateWriter {
  public:
   template <typename T>
@@ -105,6 +108,22 @@ class StateReader {
     pos_ += sizeof(T);
     return v;
   }
+  // Get<T>() refused (RuntimeError naming `field`) unless lo <= v <= hi.
+  template <typename T>
+  T GetIn(const char* field, T lo, T hi) {
+    const T v = Get<T>();
+    if (!(v >= lo && v <= hi))
+      Refuse(field, std::to_string(v) + ", outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  }
+  // A float refused unless finite and |v| <= bound.
+  float GetFinite(const char* field, float bound) {
+    const float v = Get<float>();
+    if (!(std::abs(v) <= bound)) Refuse(field, std::to_string(v) + ", not finite or beyond +-" + std::to_string(bound));
+    return v;
+  }
+  // Throws RuntimeError: "environment state: <field> is <what> (a damaged checkpoint, ...)".
+  [[noreturn]] static void Refuse(const std::string& field, const std::string& what);
   void GetRng(Rng& rng) {
     uint64_t s[4];
     for (auto& w : s) w = Get<uint64_t>();

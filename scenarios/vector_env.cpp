@@ -159,6 +159,23 @@ void VectorEnv::LoadState(const std::vector<uint8_t>& bytes) {
   GetVec(r, elapsed_);
   GetVec(r, labels_);
   if (!r.done()) throw RuntimeError("environment state is longer than this scenario's (a checkpoint of another scenario?)");
+  CheckLoadedBuffers();
+}
+
+void VectorEnv::CheckLoadedBuffers() const {
+  for (const auto* v : {&obs_, &goal_, &running_return_, &metrics_})
+    for (float x : *v)
+      if (!std::isfinite(x)) StateReader::Refuse("a batch buffer value", std::to_string(x) + ", not finite");
+  const int limit = info().max_episode_steps;
+  for (int32_t e : elapsed_)
+    if (e < 0 || (limit > 0 && e >= limit))
+      StateReader::Refuse("an instance's step count", std::to_string(e) + ", outside [0, " + std::to_string(limit) + ")");
+  const size_t L = info().label_names.size();
+  for (size_t i = 0; i < labels_.size(); ++i) {
+    const int32_t hi = static_cast<int32_t>(info().label_values[i % L].size()) - 1;
+    if (labels_[i] < -1 || labels_[i] > hi)
+      StateReader::Refuse("a label", std::to_string(labels_[i]) + ", outside [-1, " + std::to_string(hi) + "]");
+  }
 }
 
 }  // namespace infobot::scenarios

@@ -64,13 +64,16 @@ class VectorEnv {
   const int32_t* labels() const { return labels_.data(); }  // [B][agents][labels] of the current state
 
   // Every instance's state and the batch's own buffers, for checkpoints; LoadState continues the
-  // exact trajectory. A state from another scenario or batch size is a RuntimeError.
+  // exact trajectory. A state from another scenario or batch size, or with a value out of range
+  // (a damaged checkpoint: Env::LoadState validates each field), is a RuntimeError naming it.
   std::vector<uint8_t> SaveState() const;
   void LoadState(const std::vector<uint8_t>& bytes);
   // Instance i (for scenario-specific probes such as the decision-state map).
   const Env& env(int i) const { return *envs_[i]; }
 
  private:
+  // After LoadState: the batch buffers are finite, step counts below the limit, labels in range.
+  void CheckLoadedBuffers() const;
   EnvIO IO(int i);
   void CheckActions(int i) const;
 

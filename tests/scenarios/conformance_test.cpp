@@ -1,11 +1,14 @@
 // tests/scenarios/conformance_test.cpp — one suite over every registered scenario (default
 // parameters): random rollouts stay in the declared spaces, values are finite, a seed fixes the
 // trajectory and different seeds differ, a batch equals single instances, episodes end by the
-// rules, and stepping allocates nothing.
+// rules, a saved state continues exactly, a damaged state is refused or steps safely, and stepping
+// allocates nothing.
 #include <catch2/catch.hpp>
+#include <climits>
 #include <cmath>
 #include <cstring>
 
+#include "core/error.h"
 #include "core/rng.h"
 #include "scenarios/scenario.h"
 #include "scenarios/vector_env.h"
@@ -173,6 +176,67 @@ TEST_CASE("conformance: every registered scenario", "[conformance]") {
           REQUIRE(std::memcmp(a.goal(), b.goal(), sizeof(float) * 3 * in.goal_size()) == 0);
           REQUIRE(std::memcmp(a.reward(), b.reward(), sizeof(float) * 3 * in.num_agents()) == 0);
         }
+      }
+
+      SECTION("a damaged state is refused by name, or loads into a state that steps safely") {
+        // Under the sanitizers (scripts/test --sanitize) an out-of-bounds step fails this section.
+        VectorEnv a(s, 2, 8);
+        Rng policy(4);
+        a.Reset();
+        for (int t = 0; t < 37; ++t) {
+          for (int i = 0; i < 2; ++i) RandomActions(a, i, policy);
+          a.Step();
+        }
+        const std::vector<uint8_t> good = a.SaveState();
+        Rng mut(11);
+        int refused = 0, loaded = 0;
+        auto attempt = [&](const std::vector<uint8_t>& bytes) {
+          VectorEnv b(s, 2, 7);
+          b.Reset();
+          try {
+            b.LoadState(bytes);
+          } catch (const RuntimeError& e) {
+            ++refused;
+            const std::string what = e.what();
+            CHECK((what.rfind("environment state", 0) == 0 || what.rfind("not an infobot", 0) == 0 ||
+                   what.rfind("grid state", 0) == 0));
+            return;
+          }
+          ++loaded;
+          for (int t = 0; t < 30; ++t) {
+            for (int i = 0; i < 2; ++i) RandomActions(b, i, policy);
+            b.Step();
+            for (int k = 0; k < 2 * in.obs_size(); ++k) REQUIRE(std::isfinite(b.obs()[k]));
+            for (int k = 0; k < 2 * in.num_agents(); ++k) REQUIRE(std::isfinite(b.reward()[k]));
+          }
+        };
+        const int32_t ints[] = {-1, -2, 1 << 30, 100000000, INT32_MIN, INT32_MAX, 255, 65535};
+        const float floats[] = {NAN, INFINITY, -INFINITY, 1e30f, -1e30f, 1e7f};
+        for (int m = 0; m < 600; ++m) {
+          std::vector<uint8_t> bytes = good;
+          const size_t pos = mut.UniformInt(bytes.size());
+          switch (m % 4) {
+            case 0:  // a random byte flip
+              bytes[pos] ^= static_cast<uint8_t>(1 + mut.UniformInt(255));
+              break;
+            case 1:  // truncated (or one byte too many)
+              if (m % 40 == 1) bytes.push_back(0); else bytes.resize(pos);
+              break;
+            case 2: {  // an out-of-range integer field
+              const int32_t v = ints[mut.UniformInt(8)];
+              std::memcpy(bytes.data() + std::min(pos, bytes.size() - 4), &v, 4);
+              break;
+            }
+            default: {  // a non-finite or huge float field
+              const float v = floats[mut.UniformInt(6)];
+              std::memcpy(bytes.data() + std::min(pos, bytes.size() - 4), &v, 4);
+            }
+          }
+          attempt(bytes);
+        }
+        INFO(refused << " refused, " << loaded << " loaded");
+        CHECK(refused > 100);
+        CHECK(loaded > 10);  // flips inside the generator state or the buffers' values still load
       }
 
       SECTION("stepping (auto-resets included) allocates nothing") {
