@@ -5,9 +5,11 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "agents/trainer.h"
 #include "core/error.h"
+#include "core/files.h"
 
 namespace infobot::agents {
 
@@ -98,17 +100,12 @@ void CheckMetadata(const std::string& path, const Json& meta, const Json& want, 
 }
 
 void SaveArchiveAtomic(torch::serialize::OutputArchive& archive, const std::string& path) {
-  const std::string tmp = path + ".tmp";
-  try {
-    archive.save_to(tmp);
-  } catch (const c10::Error& e) {
-    std::remove(tmp.c_str());
-    throw RuntimeError("cannot write checkpoint " + path + " (is the folder writable and the disk not full?)");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw RuntimeError("cannot move the checkpoint into place at " + path);
-  }
+  // Serialised in memory first: LibTorch's file writer throws from its destructor when a write
+  // fails (std::terminate on a full disk); WriteFileAtomic reports the failure and keeps the
+  // previous checkpoint.
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  WriteFileAtomic(path, bytes.str());
 }
 
 void Trainer::SaveCheckpoint(const std::string& path) const {

@@ -2,6 +2,7 @@
 # of ours.
 add_library(infobot_core STATIC
   error.cpp
+  files.cpp
   json_reader.cpp
 )
 target_link_libraries(infobot_core PUBLIC infobot_flags nlohmann_json::nlohmann_json)

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -179,7 +180,8 @@ void CheckRunFolders(const std::vector<Run>& runs, const LaunchOptions& o) {
     if (!fs::exists(r.dir)) continue;
     if (o.force) continue;
     if (!o.resume) {
-      existing.push_back(r.dir);
+      const std::string status = RunStatus(r.dir);
+      existing.push_back(r.dir + (status.empty() ? "" : " (" + status + ")"));
       continue;
     }
     const std::string cfg = (fs::path(r.dir) / "config.json").string();
@@ -283,11 +285,17 @@ void ReapJob(Run& r, LiveLines& lines) {
   waitpid(r.pid, &st, 0);
   g_children[SlotOf(r.pid)] = 0;
   r.seconds = std::chrono::duration<double>(Clock::now() - r.started).count();
+  const bool signalled = WIFSIGNALED(st);
   const int code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-  r.status = code == 0 ? "complete" : (code == 130 ? "interrupted" : "failed");
+  r.status = code == 0 ? "complete" : (code == 130 && !signalled ? "interrupted" : "failed");
   lines.Clear();
   std::cerr << Progress(r) << "  " << r.status << "\n";
-  if (r.status == "failed") {
+  if (signalled) {  // it could not say why itself: the summary still says "running"
+    const char* abbrev = sigabbrev_np(WTERMSIG(st));
+    const std::string why = "killed by signal SIG" + std::string(abbrev ? abbrev : std::to_string(WTERMSIG(st)).c_str());
+    std::cerr << "  " << Label(r) << " failed: " << why << "\n";
+    MarkRunFailed(r.dir, why);
+  } else if (r.status == "failed") {
     const std::string why = LastLine((fs::path(r.dir) / "log.txt").string());
     std::cerr << "  " << Label(r) << " failed (exit " << code << "): " << why << "\n";
   }
@@ -387,6 +395,29 @@ Tally PrintSummaryTable(const std::vector<Run>& runs, std::ostream& out) {
   return t;
 }
 
+// `s` quoted for a POSIX shell when it holds anything but [A-Za-z0-9_./=:,+-].
+std::string ShellQuote(const std::string& s) {
+  const bool plain = !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) {
+    return std::isalnum(c) || std::strchr("_./=:,+-", c) != nullptr;
+  });
+  if (plain) return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// The command that continues exactly the runs of this launch: the same file, variants, seeds,
+// output folder, overrides and jobs, with --resume.
+std::string ResumeCommand(const std::string& file, const LaunchOptions& o) {
+  std::string cmd = "infobot run " + ShellQuote(file);
+  for (const std::string& v : o.plan.variants) cmd += " --variant " + ShellQuote(v);
+  if (o.plan.seeds > 0) cmd += " --seeds " + std::to_string(o.plan.seeds);
+  if (!o.out.empty()) cmd += " --out " + ShellQuote(o.out);
+  for (const std::string& s : o.plan.set) cmd += " --set " + ShellQuote(s);
+  if (o.jobs > 0) cmd += " --jobs " + std::to_string(o.jobs);
+  return cmd + " --resume";
+}
+
 // Writes and prints the experiment's report, then draws its plots when the plot script is there.
 void ReportAndPlot(const fs::path& root, const LaunchOptions& o, std::ostream& out) {
   const ReportResult rep = WriteReport(root.string());
@@ -419,8 +450,8 @@ int LaunchExperiment(const std::string& file, const LaunchOptions& o, std::ostre
   const Tally t = PrintSummaryTable(runs, out);
   if (t.complete > 0) ReportAndPlot(root, o, out);
   if (g_interrupted || t.interrupted > 0) {
-    out << "\ninterrupted: " << t.interrupted << " run(s) did not finish; continue with: infobot run " << file
-        << " --resume (each continues from its last checkpoint, or starts over if it had none)\n";
+    out << "\ninterrupted: " << t.interrupted << " run(s) did not finish; continue exactly these runs with:\n  "
+        << ResumeCommand(file, o) << "\n(each continues from its last checkpoint)\n";
     return 130;
   }
   return t.failed > 0 ? 1 : 0;

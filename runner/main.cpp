@@ -195,16 +195,15 @@ int Train(const std::string& dir, bool resume) {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // A file size limit (ulimit -f) then fails the write (EFBIG), reported as a full disk is,
+  // instead of killing the job mid-write.
+  signal(SIGXFSZ, SIG_IGN);
   try {
     return infobot::runner::TrainRun(dir, resume, &g_stop, std::cout);
   } catch (const std::exception& e) {
     // Leave the reason in the run's summary too (the launcher shows the log's last line).
     std::cerr << "infobot: error: " << e.what() << "\n";
-    try {
-      infobot::runner::WriteFileAtomic(dir + "/summary.json",
-                                       infobot::Json{{"status", "failed"}, {"error", e.what()}}.dump(2) + "\n");
-    } catch (...) {
-    }
+    infobot::runner::MarkRunFailed(dir, e.what());
     return dynamic_cast<const infobot::ConfigError*>(&e) ? 2 : 1;
   }
 }

@@ -82,8 +82,9 @@ void ReadRun(const fs::path& sdir, const std::string& variant, RunTable& t, std:
   }
   ++t.runs;
   const Json s = ParseJson(ReadFile(summary.string()), summary.string());
-  if (s.value("status", "") != "complete") {
-    incomplete.push_back(sdir.string() + " (" + s.value("status", "?") + ")");
+  const std::string status = RunStatus(sdir.string());
+  if (status != "complete") {
+    incomplete.push_back(sdir.string() + " (" + status + ")");
     return;
   }
   if (std::find(t.variants.begin(), t.variants.end(), variant) == t.variants.end()) t.variants.push_back(variant);

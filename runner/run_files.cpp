@@ -1,10 +1,19 @@
 // runner/run_files.cpp — see run_files.h.
 #include "runner/run_files.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <sstream>
 
@@ -14,19 +23,6 @@ namespace infobot::runner {
 
 namespace fs = std::filesystem;
 
-void WriteFileAtomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) throw RuntimeError("cannot write " + tmp + " (is the folder writable and the disk not full?)");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw RuntimeError("cannot replace " + path + ": " + ec.message());
-}
-
 std::string ReadFile(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw RuntimeError("cannot read " + path);
@@ -35,7 +31,97 @@ std::string ReadFile(const std::string& path) {
   return ss.str();
 }
 
+RunLock::RunLock(const std::string& run_dir) {
+  const std::string path = (fs::path(run_dir) / ".lock").string();
+  fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw RuntimeError("cannot create " + path + ": " + std::strerror(errno));
+  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    close(fd_);
+    fd_ = -1;
+    throw RuntimeError(run_dir + " is being trained by another process right now (it holds " + path +
+                       "); wait for it, or stop it first");
+  }
+}
+
+RunLock::~RunLock() {
+  if (fd_ >= 0) close(fd_);  // releases the flock
+}
+
+bool RunLock::Held(const std::string& run_dir) {
+  const std::string path = (fs::path(run_dir) / ".lock").string();
+  const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool held = flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  close(fd);
+  return held;
+}
+
+void MarkRunFailed(const std::string& run_dir, const std::string& why) {
+  const std::string path = (fs::path(run_dir) / "summary.json").string();
+  Json s = Json::object();
+  try {
+    if (fs::exists(path)) s = ParseJson(ReadFile(path), path);
+  } catch (const std::exception&) {
+  }
+  if (!s.is_object()) s = Json::object();
+  s["status"] = "failed";
+  s["error"] = why;
+  try {
+    WriteFileAtomic(path, s.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    std::cerr << "infobot: " << e.what() << "\n";
+  }
+}
+
+int64_t MetricsRows(const std::string& run_dir) {
+  std::ifstream in((fs::path(run_dir) / "metrics.csv").string());
+  std::string line;
+  int64_t rows = -1;  // the header
+  while (std::getline(in, line)) rows += !line.empty();
+  return std::max<int64_t>(rows, 0);
+}
+
+double WallSecondsAt(const std::string& run_dir, int64_t update) {
+  std::ifstream in((fs::path(run_dir) / "metrics.jsonl").string());
+  std::string line;
+  double wall = 0;
+  while (std::getline(in, line)) {
+    const Json row = Json::parse(line, nullptr, false);
+    if (row.is_discarded() || !row.is_object() || !row.contains("update") || !row["update"].is_number_integer() ||
+        row["update"].get<int64_t>() > update)
+      break;
+    if (row.contains("wall_seconds") && row["wall_seconds"].is_number()) {
+      const double w = row["wall_seconds"].get<double>();
+      if (w >= 0 && w < 1e12) wall = w;
+    }
+  }
+  return wall;
+}
+
+std::string RunStatus(const std::string& run_dir) {
+  const std::string path = (fs::path(run_dir) / "summary.json").string();
+  if (!fs::exists(path)) return "";
+  const Json s = ParseJson(ReadFile(path), path);
+  const std::string status = s.is_object() && s.contains("status") && s["status"].is_string()
+                                 ? s["status"].get<std::string>()
+                                 : "unreadable summary";
+  if (status == "running" && !RunLock::Held(run_dir)) return "interrupted (killed?)";
+  return status;
+}
+
 namespace {
+
+// A metrics cell as a number ("nan", "inf" and "-inf" included, as FormatNumber writes them);
+// anything else is a RuntimeError naming the file, line and column.
+double ParseCell(const std::string& cell, const std::string& path, int line, const std::string& column) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(cell.c_str(), &end);
+  if (cell.empty() || end != cell.c_str() + cell.size() || (errno == ERANGE && std::abs(v) == HUGE_VAL))
+    throw RuntimeError(path + ":" + std::to_string(line) + ": the " + column + " cell \"" + cell.substr(0, 40) +
+                       "\" is not a number (a damaged metrics file; start over with --force)");
+  return v;
+}
 
 std::string FormatNumber(double v) {
   if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
@@ -70,10 +156,12 @@ void CutCsv(const std::string& path, const std::vector<std::string>& columns, in
   size_t update_col = 0;
   while (update_col < names.size() && names[update_col] != "update") ++update_col;
   out = header + "\n";
+  int line_no = 1;
   while (std::getline(in, line)) {
+    ++line_no;
     const auto cells = SplitCsv(line);
     if (cells.size() != names.size() || update_col >= cells.size()) break;
-    if (std::stoll(cells[update_col]) > keep) break;
+    if (ParseCell(cells[update_col], path, line_no, "update") > static_cast<double>(keep)) break;
     out += line + "\n";
   }
   in.close();
@@ -85,7 +173,9 @@ void CutJsonl(const std::string& path, int64_t keep) {
   std::string line, out;
   while (std::getline(in, line)) {
     const Json row = Json::parse(line, nullptr, false);
-    if (row.is_discarded() || !row.contains("update") || row["update"].get<int64_t>() > keep) break;
+    if (row.is_discarded() || !row.is_object() || !row.contains("update") || !row["update"].is_number_integer() ||
+        row["update"].get<int64_t>() > keep)
+      break;
     out += line + "\n";
   }
   in.close();
@@ -136,11 +226,15 @@ MetricsTable ReadMetricsCsv(const std::string& path) {
   std::string line;
   if (!std::getline(in, line)) return t;
   t.columns = SplitCsv(line);
+  int line_no = 1;
   while (std::getline(in, line)) {
+    ++line_no;
     const auto cells = SplitCsv(line);
     if (cells.size() != t.columns.size()) break;
     std::vector<double> row;
-    for (const auto& c : cells) row.push_back(c.empty() ? std::numeric_limits<double>::quiet_NaN() : std::stod(c));
+    for (size_t k = 0; k < cells.size(); ++k)
+      row.push_back(cells[k].empty() ? std::numeric_limits<double>::quiet_NaN()
+                                     : ParseCell(cells[k], path, line_no, t.columns[k]));
     t.rows.push_back(std::move(row));
   }
   return t;

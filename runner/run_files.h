@@ -16,14 +16,42 @@
 #include <string>
 #include <vector>
 
+#include "core/files.h"
 #include "core/json_reader.h"
 
 namespace infobot::runner {
 
-// Writes `text` to `path` through a temporary file and a rename (RuntimeError naming the path).
-void WriteFileAtomic(const std::string& path, const std::string& text);
+using infobot::WriteFileAtomic;  // core/files.h: PATH.tmp, then a rename; PATH kept on failure
 // Reads a whole file (RuntimeError naming the path).
 std::string ReadFile(const std::string& path);
+
+// A run folder's lock (RUN/.lock, an flock): `infobot train` holds it while it runs and the kernel
+// releases it however the process ends, so a summary that says "running" with the lock free was
+// left by a job that was killed. Acquiring a lock another process holds is a RuntimeError.
+class RunLock {
+ public:
+  explicit RunLock(const std::string& run_dir);
+  ~RunLock();
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+  // Whether a live process holds the run's lock now.
+  static bool Held(const std::string& run_dir);
+
+ private:
+  int fd_ = -1;
+};
+
+// Sets RUN/summary.json's status to "failed" with "error": why, keeping its other fields (a job
+// that failed or was killed); a failure to write it is reported on stderr, not thrown.
+void MarkRunFailed(const std::string& run_dir, const std::string& why);
+// Data rows of RUN/metrics.csv (0 without the file).
+int64_t MetricsRows(const std::string& run_dir);
+// The "wall_seconds" of the last row of RUN/metrics.jsonl whose "update" is <= `update` (0 if none).
+double WallSecondsAt(const std::string& run_dir, int64_t update);
+
+// The run's status from its summary.json ("" without one): the summary's "status", except that
+// "running" with nobody holding the run's lock reads "interrupted (killed?)".
+std::string RunStatus(const std::string& run_dir);
 
 // Metrics files: a CSV with a fixed header and a JSON-lines twin.
 class MetricsWriter {

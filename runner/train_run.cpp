@@ -53,14 +53,35 @@ struct Checkpoints {
                                      .dump() +
                                  "\n");
   }
-  // Loads latest.pt into `agent` when both files exist; returns the update to cut the metrics
-  // files back to (-1: start afresh) and sets *wall_before.
-  int64_t Resume(agents::Agent& agent, double* wall_before) const {
-    if (!fs::exists(pt) || !fs::exists(sidecar)) return -1;
+  // Loads latest.pt into `agent`; returns the update to cut the metrics files back to (-1: start
+  // afresh, only when there is nothing to continue and no metrics row to lose) and sets
+  // *wall_before. Without latest.json the checkpoint's own counters stand, and the wall time comes
+  // from the last metrics row at or before its update.
+  int64_t Resume(agents::Agent& agent, const std::string& run_dir, double* wall_before) const {
+    const bool have_pt = fs::exists(pt), have_side = fs::exists(sidecar);
+    if (!have_pt) {
+      const int64_t rows = MetricsRows(run_dir);
+      if (have_side || rows > 0)
+        throw RuntimeError("--resume: " + run_dir + " has " + std::to_string(rows) + " metrics row(s)" +
+                           (have_side ? " and " + sidecar : std::string()) + " but no checkpoint (" + pt +
+                           ") to continue from; start the run over with --force (its rows are then dropped)");
+      return -1;
+    }
     agent.LoadCheckpoint(pt);
+    if (!have_side) {
+      *wall_before = WallSecondsAt(run_dir, agent.updates());
+      std::cerr << "note: " << sidecar << " is missing; continuing from " << pt << " (update " << agent.updates()
+                << "), with the wall time of the last metrics row at or before it\n";
+      return agent.updates();
+    }
     const Json side = ParseJson(ReadFile(sidecar), sidecar);
-    const int64_t keep = side.at("updates").get<int64_t>();
-    *wall_before = side.at("wall_seconds").get<double>();
+    if (!side.is_object() || !side.contains("updates") || !side["updates"].is_number_integer() ||
+        side["updates"].get<int64_t>() < 0 || !side.contains("wall_seconds") || !side["wall_seconds"].is_number() ||
+        !(side["wall_seconds"].get<double>() >= 0 && side["wall_seconds"].get<double>() < 1e12))
+      throw RuntimeError(sidecar + ": expected {\"updates\": a count, \"wall_seconds\": a time >= 0, ...}; delete it to "
+                         "continue from " + pt + " alone");
+    const int64_t keep = side["updates"].get<int64_t>();
+    *wall_before = side["wall_seconds"].get<double>();
     if (agent.updates() > keep) {
       // Killed between the two writes: latest.pt is complete (written atomically) and its rows are in
       // the metrics files; only the wall time of that point is lost, so the earlier one stands in.
@@ -109,13 +130,14 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
   const uint64_t seed = e.seeds[0];
   const Checkpoints ckpt(run_dir);
   fs::create_directories(ckpt.dir);
+  const RunLock lock(run_dir);  // released however this process ends: RunStatus sees a killed run
   const auto t0 = Clock::now();
   double wall_before = 0;
   auto wall = [&] { return wall_before + std::chrono::duration<double>(Clock::now() - t0).count(); };
 
   scenarios::VectorEnv env(e.scenario, e.num_envs, seed);
   const std::unique_ptr<agents::Agent> agent = MakeRunAgent(e, seed, env);
-  const int64_t keep = resume ? ckpt.Resume(*agent, &wall_before) : -1;
+  const int64_t keep = resume ? ckpt.Resume(*agent, run_dir, &wall_before) : -1;
   const int64_t start_steps = agent->env_steps();
   const RunMetrics metrics(e);
   MetricsWriter writer(run_dir, metrics.columns(), keep);

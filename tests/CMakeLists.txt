@@ -10,6 +10,7 @@ target_compile_options(infobot_catch_main PRIVATE -Wno-error=maybe-uninitialized
 add_executable(infobot_core_tests
   alloc_counter.cpp
   core/error_test.cpp
+  core/files_test.cpp
   scenarios/params_test.cpp
   scenarios/vector_env_test.cpp
   scenarios/conformance_test.cpp

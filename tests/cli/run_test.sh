@@ -86,6 +86,13 @@ kill -9 -- -"$(ps -o pgid= -p $pid | tr -d ' ')" 2>/dev/null
 wait $pid 2>/dev/null
 if grep -q '"complete"' bonus_killed/cli_run/infobot/seed-0/summary.json 2>/dev/null; then
   echo "note: the bonus run finished before it could be killed; its resume check is vacuous"
+else
+  # The killed job's summary still says "running"; nobody holds its lock, so it reads as interrupted.
+  "$bin" report bonus_killed/cli_run >kr.out 2>&1
+  grep -q "seed-0 (interrupted (killed?))" kr.out && ok report-sees-killed || bad report-sees-killed kr.out
+  "$bin" run exp.json "${withbonus[@]}" --out bonus_killed >kn.out 2>kn.err; rc=$?
+  [ $rc = 2 ] && grep -q "interrupted (killed?)" kn.err && grep -q -- "--resume" kn.err && ok run-sees-killed ||
+    bad run-sees-killed kn.err
 fi
 "$bin" run exp.json "${withbonus[@]}" --out bonus_killed --resume >b3.out 2>b3.err; rc=$?
 same=$($py - <<'PY'
@@ -111,9 +118,14 @@ kill -INT $pid
 wait $pid; rc=$?
 sum=stopped/cli_run/baseline/seed-0/summary.json
 if [ $rc = 130 ] && grep -q "interrupted" s.out && grep -q '"interrupted"' $sum; then ok sigint; else bad "sigint (exit $rc)" s.out s.err $sum; fi
+# The hint continues exactly these runs: variant, seeds, output folder and overrides kept.
+grep -qF "infobot run exp.json --variant baseline --seeds 1 --out stopped --set budget.env_steps=2000000 --resume" s.out &&
+  ok resume-hint || bad resume-hint s.out
 steps=$($py -c "import json; print(json.load(open('$sum'))['env_steps'])")
 ck=$($py -c "import json; print(json.load(open('stopped/cli_run/baseline/seed-0/checkpoints/latest.json'))['env_steps'])")
 [ "$steps" = "$ck" ] && ok sigint-checkpoint || bad "sigint-checkpoint: summary at $steps, checkpoint at $ck"
+# Without latest.json the checkpoint's own counters stand: the resume continues from latest.pt.
+rm stopped/cli_run/baseline/seed-0/checkpoints/latest.json
 "$bin" run exp.json "${long[@]}" --set budget.env_steps=2000000 --resume --jobs 1 >s2.out 2>s2.err &
 pid=$!
 # Interrupt once the resumed job has logged a metrics row past the checkpoint (not after a fixed
@@ -127,7 +139,15 @@ done
 kill -INT $pid
 wait $pid
 now=$($py -c "import json; print(json.load(open('$sum'))['env_steps'])")
-[ "$now" -gt "$steps" ] && ok resume-continues || bad "resume-continues: $steps -> $now" s2.out s2.err
+[ "$now" -gt "$steps" ] && grep -q "latest.json is missing; continuing from" stopped/cli_run/baseline/seed-0/log.txt &&
+  ok resume-continues ||
+  bad "resume-continues: $steps -> $now" s2.out s2.err
+# Metrics rows but no checkpoint: --resume refuses rather than dropping the rows.
+rows=$(wc -l <$metrics)
+rm -r stopped/cli_run/baseline/seed-0/checkpoints
+"$bin" run exp.json "${long[@]}" --resume >s3.out 2>s3.err; rc=$?
+[ $rc = 1 ] && grep -q "but no checkpoint" s3.err && [ "$(wc -l <$metrics)" = "$rows" ] && ok resume-no-checkpoint ||
+  bad "resume-no-checkpoint (exit $rc)" s3.out s3.err
 
 # 5. A changed experiment is refused on --resume; --force starts over.
 "$bin" run exp.json --resume --set agent.options.lr=0.001 >c.out 2>c.err; rc=$?
@@ -187,6 +207,36 @@ else
 fi
 if $py -c "import matplotlib" 2>/dev/null; then
   [ -s "$weird/tiny/plots/return.png" ] && ok plots-weird-path || bad plots-weird-path w.out
+fi
+
+# 9. Write failures and killed jobs. A file size limit makes every checkpoint write fail (EFBIG, as
+#    a full disk's ENOSPC): the job reports the reason in its log and summary, leaves no
+#    temporary file, and the launcher prints the reason.
+(ulimit -f 8; "$bin" run tiny.json --out full >f.out 2>f.err); rc=$?
+fsum=full/tiny/default/seed-0/summary.json
+[ -f $fsum ] || fsum=$(ls full/tiny/*/seed-0/summary.json 2>/dev/null | head -1)
+if [ $rc = 1 ] && grep -q "File too large" f.err && grep -q '"failed"' "$fsum" && grep -q "File too large" "$fsum" &&
+   ! ls full/tiny/*/seed-0/checkpoints/*.tmp >/dev/null 2>&1; then
+  ok write-failure
+else
+  bad "write-failure (exit $rc)" f.out f.err "$fsum"
+fi
+#    A job killed by a signal is reported with the signal's name, and its summary says so.
+"$bin" run tiny.json --out sig --set budget.env_steps=4000000 >g.out 2>g.err &
+pid=$!
+child=""
+for _ in $(seq 1 300); do
+  child=$(pgrep -f "infobot train sig/" | head -1)
+  [ -n "$child" ] && [ -n "$(ls sig/tiny/*/seed-0/metrics.csv 2>/dev/null)" ] && break
+  sleep 0.05
+done
+[ -n "$child" ] && kill -9 "$child"
+wait $pid; rc=$?
+gsum=$(ls sig/tiny/*/seed-0/summary.json 2>/dev/null | head -1)
+if [ $rc = 1 ] && grep -q "killed by signal SIGKILL" g.err && grep -q "killed by signal SIGKILL" "$gsum"; then
+  ok killed-job-named
+else
+  bad "killed-job-named (exit $rc, child $child)" g.out g.err "$gsum"
 fi
 
 if [ $fail = 0 ]; then echo "run: all passed"; fi
