@@ -30,13 +30,16 @@ struct LoadedCheckpoint {
   std::unique_ptr<agents::Agent> agent;
   scenarios::ScenarioPtr scenario;
   agents::EvalOptions options;
+  bool greedy_from_run = false;  // the mode is the run's evaluation.greedy (no flag given)
 };
 
 LoadedCheckpoint LoadForEvaluation(const std::string& checkpoint, const std::string& scenario_target,
-                                   const std::vector<std::string>& params, int episodes, bool greedy) {
+                                   const std::vector<std::string>& params, int episodes,
+                                   std::optional<bool> greedy) {
   agents::PinThreads();
   if (!fs::exists(checkpoint)) throw RuntimeError("no checkpoint at " + checkpoint);
-  const fs::path run_dir = fs::path(checkpoint).parent_path().parent_path();
+  // Absolute first: `eval latest.pt` from inside checkpoints/ has no parent in its own path.
+  const fs::path run_dir = fs::absolute(checkpoint).lexically_normal().parent_path().parent_path();
   const std::string config = (run_dir / "config.json").string();
   if (!fs::exists(config))
     throw RuntimeError("no " + config + " next to the checkpoint (expected <run>/checkpoints/<file>.pt)");
@@ -62,7 +65,8 @@ LoadedCheckpoint LoadForEvaluation(const std::string& checkpoint, const std::str
   }
   l.options = EvalOptionsFor(e, l.scenario, SeedFor(l.seed, 9000));
   l.options.episodes = episodes;
-  l.options.greedy = greedy;
+  l.greedy_from_run = !greedy.has_value();
+  l.options.greedy = greedy.value_or(e.eval_greedy);
   return l;
 }
 
@@ -79,7 +83,8 @@ void Describe(const std::string& checkpoint, const LoadedCheckpoint& l, const ag
   out << "checkpoint " << checkpoint << " (" << l.e.name << "/" << l.e.variant << ", seed " << l.seed << ", update "
       << l.agent->updates() << ", " << l.agent->env_steps() << " env steps)\n";
   out << "evaluated on " << l.scenario->info().name << " " << l.scenario->params().ToJson().dump() << ", " << r.episodes
-      << " episodes, " << (l.options.greedy ? "greedy" : "stochastic") << "\n";
+      << " episodes, " << (l.options.greedy ? "greedy" : "sampling actions")
+      << (l.greedy_from_run ? " (the run's evaluation.greedy; --greedy or --stochastic to change)" : "") << "\n";
   out << "  return " << r.mean_return << ", length " << r.mean_length << ", kl " << r.mean_kl;
   for (const auto& [name, v] : r.metrics) out << ", " << name << " " << v;
   for (const auto& [name, v] : r.filter_stats) out << ", " << name << " " << v;
@@ -89,7 +94,8 @@ void Describe(const std::string& checkpoint, const LoadedCheckpoint& l, const ag
 }  // namespace
 
 void EvalCheckpoint(const std::string& checkpoint, const std::string& scenario_target,
-                    const std::vector<std::string>& params, int episodes, bool greedy, std::ostream& out) {
+                    const std::vector<std::string>& params, int episodes, std::optional<bool> greedy,
+                    std::ostream& out) {
   LoadedCheckpoint l = LoadForEvaluation(checkpoint, scenario_target, params, episodes, greedy);
   const agents::EvalResult r = l.agent->Evaluate(l.scenario, l.options);
   Describe(checkpoint, l, r, out);

@@ -70,7 +70,7 @@ struct Args {
   std::string eval_ckpt, eval_scenario;
   std::vector<std::string> eval_params;
   int eval_episodes = 100;
-  bool eval_stochastic = false;
+  bool eval_stochastic = false, eval_greedy = false;
 
   std::string render_target, render_ckpt;
   std::vector<std::string> render_params;
@@ -125,7 +125,9 @@ void AddEval(CLI::App& app, Args& a) {
   eval->add_option("--scenario", a.eval_scenario, "a scenario name or JSON file (default: the run's own scenario)");
   eval->add_option("--param,-p", a.eval_params, "scenario parameter override name=value (repeatable)");
   eval->add_option("--episodes", a.eval_episodes, "episodes")->check(CLI::Range(1, 1000000));
-  eval->add_flag("--stochastic", a.eval_stochastic, "sample actions (default: greedy, the bottleneck's mean)");
+  eval->add_flag("--stochastic", a.eval_stochastic, "sample actions (default: as the run's evaluation.greedy)");
+  eval->add_flag("--greedy", a.eval_greedy, "mode actions and the bottleneck's mean (default: as the run's)")
+      ->excludes("--stochastic");
 }
 
 // `infobot render`.
@@ -265,8 +267,9 @@ int RunCommand(Args& a, const char* argv0) {
   } else if (*a.train) {
     return Train(a.train_dir, a.train_resume);
   } else if (*a.eval) {
-    infobot::runner::EvalCheckpoint(a.eval_ckpt, a.eval_scenario, a.eval_params, a.eval_episodes, !a.eval_stochastic,
-                                    std::cout);
+    std::optional<bool> greedy;
+    if (a.eval_greedy || a.eval_stochastic) greedy = a.eval_greedy;
+    infobot::runner::EvalCheckpoint(a.eval_ckpt, a.eval_scenario, a.eval_params, a.eval_episodes, greedy, std::cout);
   } else if (*a.heatmap) {
     infobot::runner::HeatmapCheckpoint(a.heat_ckpt, a.heat_scenario, a.heat_params, a.heat_episodes, a.heat_greedy,
                                        a.ho, std::cout);

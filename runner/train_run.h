@@ -17,6 +17,7 @@
 
 #include <atomic>
 #include <ostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,9 +31,11 @@ namespace infobot::runner {
 int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* stop, std::ostream& progress);
 
 // `infobot eval CHECKPOINT`: loads the run around a checkpoint and evaluates it on its own scenario
-// or on `scenario_target` (a name or JSON file, with `params` overrides) for `episodes` episodes.
+// or on `scenario_target` (a name or JSON file, with `params` overrides) for `episodes` episodes,
+// greedy or sampling as `greedy` says, else as the run's own evaluation.greedy (printed either way).
 void EvalCheckpoint(const std::string& checkpoint, const std::string& scenario_target,
-                    const std::vector<std::string>& params, int episodes, bool greedy, std::ostream& out);
+                    const std::vector<std::string>& params, int episodes, std::optional<bool> greedy,
+                    std::ostream& out);
 
 // `infobot render --checkpoint CHECKPOINT`: the trained policy plays the episodes of RenderEpisodes
 // (render_run.h) on its run's scenario (with `params`) or `scenario_target`; sampling as in

@@ -33,7 +33,7 @@ std::string ParamDef::TypeName() const {
 
 std::string ParamDef::RangeText() const {
   switch (type) {
-    case ParamType::kInt:
+    case ParamType::kInt: return "[" + std::to_string(ToInt64(min)) + ", " + std::to_string(ToInt64(max)) + "]";
     case ParamType::kFloat: return "[" + Num(min) + ", " + Num(max) + "]";
     case ParamType::kBool: return "true | false";
     case ParamType::kChoice: {

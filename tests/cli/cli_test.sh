@@ -26,6 +26,7 @@ check() {  # check NAME EXPECTED_STATUS PATTERN -- command...
 
 check list 0 "gridworld/tmaze" -- "$bin" list
 check list-table 0 "corridor_length" -- "$bin" list
+check list-int-range 0 "\[1, 100000\]" -- "$bin" list
 for preset in "$src"/scenarios/presets/*.json; do
   check "validate-$(basename "$preset" .json)" 0 "ok" -- "$bin" validate "$preset"
 done

@@ -158,6 +158,13 @@ rm -r stopped/cli_run/baseline/seed-0/checkpoints
 # 6. eval on a checkpoint, on its own scenario and on a parameter change.
 "$bin" eval runs/cli_run/infobot/seed-0/checkpoints/latest.pt --episodes 8 >e.out 2>e.err && grep -q "return" e.out &&
   ok eval || bad eval e.out e.err
+# The mode defaults to the run's evaluation.greedy (false in exp.json: sampling) and is printed.
+grep -q "sampling actions (the run's evaluation.greedy" e.out && ok eval-mode-default || bad eval-mode-default e.out
+"$bin" eval runs/cli_run/infobot/seed-0/checkpoints/latest.pt --episodes 8 --greedy >e5.out 2>e5.err &&
+  grep -q "episodes, greedy$" e5.out && ok eval-mode-flag || bad eval-mode-flag e5.out e5.err
+# From inside checkpoints/: the run folder is found from the checkpoint's absolute path.
+(cd runs/cli_run/infobot/seed-0/checkpoints && "$bin" eval latest.pt --episodes 4 >../../../../../e6.out 2>../../../../../e6.err) &&
+  grep -q "return" e6.out && ok eval-inside-checkpoints || bad eval-inside-checkpoints e6.out e6.err
 "$bin" eval runs/cli_run/infobot/seed-0/checkpoints/latest.pt -p goal_side=left --episodes 8 >e2.out 2>e2.err &&
   grep -q '"goal_side":"left"' e2.out && ok eval-params || bad eval-params e2.out e2.err
 "$bin" eval runs/cli_run/infobot/seed-0/checkpoints/latest.pt -p corridor_length=6 >e4.out 2>e4.err; rc=$?
