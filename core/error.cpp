@@ -2,14 +2,32 @@
 #include "core/error.h"
 
 #include <algorithm>
+#include <cstdio>
 
 namespace infobot {
 
 namespace {
 std::string Format(const std::string& path, const std::string& message) {
-  return (path.empty() ? std::string("(document root)") : path) + ": " + message;
+  return EscapeControl((path.empty() ? std::string("(document root)") : path) + ": " + message);
 }
 }  // namespace
+
+std::string EscapeControl(const std::string& s) {
+  std::string out;
+  for (unsigned char c : s) {
+    if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\x%02x", c);
+      out += buf;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
+}
 
 ConfigError::ConfigError(const std::string& path, const std::string& message)
     : std::runtime_error(Format(path, message)), path_(path), detail_(message) {}

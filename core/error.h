@@ -32,6 +32,10 @@ class RuntimeError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// `s` with newlines, tabs and other control characters written as \n, \t, \x01: a message
+// built from user input stays one line (ConfigError's message is escaped this way).
+std::string EscapeControl(const std::string& s);
+
 // Levenshtein edit distance, for "did you mean" suggestions.
 int EditDistance(const std::string& a, const std::string& b);
 

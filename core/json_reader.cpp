@@ -1,11 +1,16 @@
 // core/json_reader.cpp — see json_reader.h.
 #include "core/json_reader.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <unordered_map>
 
 namespace infobot {
 
@@ -47,13 +52,87 @@ std::string RangeText(double min, double max) {
   return "a number in [" + FormatNumber(min) + ", " + FormatNumber(max) + "]";
 }
 
+// What nlohmann accepts but we refuse, found in one pass over the text before it parses: nesting
+// deeper than kMaxJsonDepth (a deep document overflows the stack of the recursive copies that
+// follow), a key repeated in one object (nlohmann keeps the last silently), and a number beyond
+// double's range (nlohmann's error has no position). Strings are skipped with their escapes; a
+// syntax error is left to nlohmann, which reports its own position.
+class PreScan {
+ public:
+  PreScan(const std::string& text, const std::string& source) : t_(text), source_(source) {}
+
+  void Run() {
+    struct Scope {
+      bool object;
+      std::unordered_map<std::string, size_t> keys;  // raw key text -> byte offset
+      bool expect_key;
+    };
+    std::vector<Scope> stack;
+    size_t i = 0;
+    while (i < t_.size()) {
+      const char c = t_[i];
+      if (c == '"') {
+        const size_t start = i;
+        const std::string s = SkipString(&i);
+        if (!stack.empty() && stack.back().object && stack.back().expect_key) {
+          const auto [it, fresh] = stack.back().keys.emplace(s, start);
+          if (!fresh)
+            Fail(start, "duplicate key \"" + s + "\" (first at " + Where(it->second) + "); each key may appear once");
+          stack.back().expect_key = false;
+        }
+        continue;
+      }
+      if (c == '{' || c == '[') {
+        if (stack.size() >= kMaxJsonDepth)
+          Fail(i, "nested deeper than " + std::to_string(kMaxJsonDepth) + " objects and arrays (the limit)");
+        stack.push_back({c == '{', {}, c == '{'});
+      } else if (c == '}' || c == ']') {
+        if (!stack.empty()) stack.pop_back();
+      } else if (c == ',') {
+        if (!stack.empty() && stack.back().object) stack.back().expect_key = true;
+      } else if (c == '-' || (c >= '0' && c <= '9')) {
+        const size_t start = i;
+        while (i < t_.size() && std::strchr("+-0123456789.eE", t_[i]) != nullptr) ++i;
+        const double v = std::strtod(t_.substr(start, i - start).c_str(), nullptr);
+        if (!std::isfinite(v))
+          Fail(start, "the number " + t_.substr(start, std::min<size_t>(i - start, 40)) + " is beyond double's range");
+        continue;
+      }
+      ++i;
+    }
+  }
+
+ private:
+  // Skips the string starting at t_[*i] (a quote); returns its raw content.
+  std::string SkipString(size_t* i) {
+    const size_t start = ++*i;
+    while (*i < t_.size() && t_[*i] != '"') *i += t_[*i] == '\\' ? 2 : 1;
+    const size_t end = std::min(*i, t_.size());
+    ++*i;
+    return t_.substr(start, end - start);
+  }
+  std::string Where(size_t byte) const {
+    size_t line = 0, column = 0;
+    LineColumn(t_, byte + 1, &line, &column);
+    return "line " + std::to_string(line) + ", column " + std::to_string(column);
+  }
+  [[noreturn]] void Fail(size_t byte, const std::string& what) const {
+    throw ConfigError(source_, "at " + Where(byte) + ": " + what);
+  }
+  const std::string& t_;
+  const std::string& source_;
+};
+
 }  // namespace
 
 Json ParseJson(const std::string& text, const std::string& source) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw ConfigError(source, "the file is empty; expected a JSON object");
+  PreScan(text, source).Run();
   try {
-    return Json::parse(text);
+    return Json::parse(text);  // a UTF-8 byte order mark at the start is accepted (skipped)
+  } catch (const Json::out_of_range& e) {
+    throw ConfigError(source, std::string("invalid JSON: ") + e.what());
   } catch (const Json::parse_error& e) {
     size_t line = 0, column = 0;
     LineColumn(text, e.byte, &line, &column);
@@ -67,6 +146,15 @@ Json ParseJson(const std::string& text, const std::string& source) {
 }
 
 Json LoadJsonFile(const std::string& file) {
+  struct stat st {};
+  if (stat(file.c_str(), &st) != 0)
+    throw ConfigError(file, "cannot open the file (does it exist and is it readable?)");
+  if (S_ISDIR(st.st_mode)) throw ConfigError(file, "is a folder; expected a JSON file");
+  if (!S_ISREG(st.st_mode))
+    throw ConfigError(file, "is not a regular file (a pipe, socket or device); expected a JSON file");
+  if (st.st_size > kMaxJsonBytes)
+    throw ConfigError(file, "is " + std::to_string(st.st_size) + " bytes, over the " +
+                                std::to_string(kMaxJsonBytes >> 20) + " MiB limit for JSON input files");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError(file, "cannot open the file (does it exist and is it readable?)");
   std::stringstream buffer;

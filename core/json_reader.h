@@ -18,9 +18,16 @@ namespace infobot {
 
 using Json = nlohmann::json;
 
+// Limits on JSON input (experiment files, run files): nesting depth, and a file's size.
+inline constexpr size_t kMaxJsonDepth = 64;
+inline constexpr long long kMaxJsonBytes = 16ll << 20;  // 16 MiB
+
 // Parses `text`; a syntax error becomes ConfigError("<source>", "invalid JSON at line L, column C: ...").
+// Refused with their line and column too: nesting deeper than kMaxJsonDepth, a key repeated
+// within one object, a number beyond double's range. A UTF-8 byte order mark is accepted.
 Json ParseJson(const std::string& text, const std::string& source);
-// Reads and parses a file; a missing or unreadable file is a ConfigError naming it.
+// Reads and parses a file; a missing or unreadable file, a folder, a pipe or device, or a file over
+// kMaxJsonBytes is a ConfigError naming it.
 Json LoadJsonFile(const std::string& file);
 
 // A short rendering of a JSON value for messages ("three" in quotes, 2.5, an object as {...}).

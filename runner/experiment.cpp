@@ -221,12 +221,20 @@ void ApplySet(Json& doc, const std::string& assignment) {
       if (cur.empty()) throw ConfigError("--set " + path, "has an empty key");
       keys.push_back(cur);
       cur.clear();
+    } else if (sep == '/' && path[i] == '~') {  // a JSON pointer: ~1 is '/', ~0 is '~' (RFC 6901)
+      if (i + 1 >= path.size() || (path[i + 1] != '0' && path[i + 1] != '1'))
+        throw ConfigError("--set " + path, "'~' must be followed by 0 ('~') or 1 ('/') in a JSON pointer");
+      cur += path[++i] == '1' ? '/' : '~';
     } else {
       cur += path[i];
     }
   }
-  Json value = Json::parse(text, nullptr, false);
-  if (value.is_discarded()) value = text;  // a bare word: a string
+  Json value;
+  try {
+    value = Json::parse(text);
+  } catch (const Json::exception&) {
+    value = text;  // a bare word (or a number beyond double's range): a string, checked by type later
+  }
   Json* node = &doc;
   for (size_t k = 0; k < keys.size(); ++k) {
     if (!node->is_object())

@@ -212,7 +212,7 @@ void PrepareRunFolders(std::vector<Run>& runs, const LaunchOptions& o) {
     if (!fs::exists(cfg)) WriteFileAtomic(cfg, r.config.dump(2) + "\n");
     const std::string summary = (fs::path(r.dir) / "summary.json").string();
     if (o.resume && fs::exists(summary)) {
-      const Json s = ParseJson(ReadFile(summary), summary);
+      const Json s = ReadSummary(summary);
       if (s.value("status", "") == "complete") r.status = "skipped";
     }
   }
@@ -380,7 +380,7 @@ Tally PrintSummaryTable(const std::vector<Run>& runs, std::ostream& out) {
   for (const Run& r : runs) {
     Json s;
     const std::string summary = (fs::path(r.dir) / "summary.json").string();
-    if (fs::exists(summary)) s = ParseJson(ReadFile(summary), summary);
+    if (fs::exists(summary)) s = ReadSummary(summary);
     const std::string status = r.status == "skipped" ? "complete" : r.status;
     t.failed += status == "failed";
     t.interrupted += status == "interrupted" || status == "pending";

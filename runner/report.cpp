@@ -81,7 +81,7 @@ void ReadRun(const fs::path& sdir, const std::string& variant, RunTable& t, std:
     return;
   }
   ++t.runs;
-  const Json s = ParseJson(ReadFile(summary.string()), summary.string());
+  const Json s = ReadSummary(summary.string());
   const std::string status = RunStatus(sdir.string());
   if (status != "complete") {
     incomplete.push_back(sdir.string() + " (" + status + ")");

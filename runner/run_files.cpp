@@ -56,11 +56,32 @@ bool RunLock::Held(const std::string& run_dir) {
   return held;
 }
 
+Json ReadSummary(const std::string& path) {
+  const Json s = ParseJson(ReadFile(path), path);
+  auto bad = [&path](const std::string& what) {
+    throw RuntimeError(path + ": " + what + " (a damaged summary; rerun the run with --resume or --force)");
+  };
+  if (!s.is_object()) bad("expected a JSON object, got " + DescribeValue(s));
+  if (s.contains("status") && !s["status"].is_string()) bad("\"status\" is " + DescribeValue(s["status"]) + ", not a string");
+  for (const char* k : {"env_steps", "updates"})
+    if (s.contains(k) && !(s[k].is_number_integer() && s[k].get<int64_t>() >= 0))
+      bad(std::string("\"") + k + "\" is " + DescribeValue(s[k]) + ", not a count");
+  if (s.contains("wall_seconds") && !s["wall_seconds"].is_number())
+    bad("\"wall_seconds\" is " + DescribeValue(s["wall_seconds"]) + ", not a number");
+  if (s.contains("final")) {
+    if (!s["final"].is_object()) bad("\"final\" is " + DescribeValue(s["final"]) + ", not an object");
+    for (auto it = s["final"].begin(); it != s["final"].end(); ++it)
+      if (!it.value().is_number() && !it.value().is_null())
+        bad("final \"" + it.key() + "\" is " + DescribeValue(it.value()) + ", not a number");
+  }
+  return s;
+}
+
 void MarkRunFailed(const std::string& run_dir, const std::string& why) {
   const std::string path = (fs::path(run_dir) / "summary.json").string();
   Json s = Json::object();
   try {
-    if (fs::exists(path)) s = ParseJson(ReadFile(path), path);
+    if (fs::exists(path)) s = ReadSummary(path);
   } catch (const std::exception&) {
   }
   if (!s.is_object()) s = Json::object();
@@ -101,10 +122,8 @@ double WallSecondsAt(const std::string& run_dir, int64_t update) {
 std::string RunStatus(const std::string& run_dir) {
   const std::string path = (fs::path(run_dir) / "summary.json").string();
   if (!fs::exists(path)) return "";
-  const Json s = ParseJson(ReadFile(path), path);
-  const std::string status = s.is_object() && s.contains("status") && s["status"].is_string()
-                                 ? s["status"].get<std::string>()
-                                 : "unreadable summary";
+  const Json s = ReadSummary(path);
+  const std::string status = s.value("status", "no status");
   if (status == "running" && !RunLock::Held(run_dir)) return "interrupted (killed?)";
   return status;
 }

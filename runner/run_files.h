@@ -41,6 +41,10 @@ class RunLock {
   int fd_ = -1;
 };
 
+// Reads a summary.json and checks its shape: an object whose "status" is a string, "env_steps"
+// and "updates" counts, "wall_seconds" a number and "final" an object of numbers or nulls, where
+// present. Anything else is a RuntimeError naming the file and the field.
+Json ReadSummary(const std::string& path);
 // Sets RUN/summary.json's status to "failed" with "error": why, keeping its other fields (a job
 // that failed or was killed); a failure to write it is reported on stderr, not thrown.
 void MarkRunFailed(const std::string& run_dir, const std::string& why);

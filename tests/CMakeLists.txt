@@ -11,6 +11,7 @@ add_executable(infobot_core_tests
   alloc_counter.cpp
   core/error_test.cpp
   core/files_test.cpp
+  core/json_reader_test.cpp
   scenarios/params_test.cpp
   scenarios/vector_env_test.cpp
   scenarios/conformance_test.cpp

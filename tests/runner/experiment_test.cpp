@@ -298,6 +298,12 @@ TEST_CASE("plans: --set overrides, the variant filter and the seed count", "[exp
   PlanOptions v;
   v.set = {"variants.baseline.agent.network.z_dim=0"};
   CHECK_THAT(PlanError(kPlan, v), Catch::StartsWith("/variants/baseline/agent/network/z_dim: expected an integer in [1, 1024], got 0"));
+  // A JSON pointer's ~1 and ~0 are decoded (RFC 6901): the key set is "max/steps", reported escaped.
+  PlanOptions tilde;
+  tilde.set = {"/scenario/params/max~1steps=5"};
+  CHECK_THAT(PlanError(kPlan, tilde), Catch::StartsWith("/scenario/params/max~1steps: unknown"));
+  tilde.set = {"/scenario/params/a~2=5"};
+  CHECK_THAT(PlanError(kPlan, tilde), Catch::Contains("'~' must be followed by 0"));
   PlanOptions bad;
   bad.set = {"seeds.x=1"};
   CHECK_THAT(PlanError(kPlan, bad), Catch::StartsWith("--set seeds.x: 'seeds' is 2, not an object"));

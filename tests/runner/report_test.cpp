@@ -107,3 +107,19 @@ TEST_CASE("metrics files: a resumed run cuts them back to its checkpoint, torn l
   REQUIRE_THROWS_WITH(MetricsWriter(dir.string(), {"step", "update"}, 3), Catch::Contains("columns differ"));
   REQUIRE_THROWS_WITH(WriteFileAtomic("/nonexistent/dir/x.json", "{}"), Catch::Contains("/nonexistent/dir/x.json"));
 }
+
+TEST_CASE("report: a damaged summary or metrics file is refused by name, never an internal error", "[report]") {
+  const fs::path root = TempDir("report_bad") / "exp";
+  fs::create_directories(root / "a" / "seed-0");
+  const std::string summary = (root / "a" / "seed-0" / "summary.json").string();
+  WriteFileAtomic(summary, R"({"status": 3, "final": {}})");
+  CHECK_THROWS_WITH(WriteReport(root.string()), Catch::Contains(summary + ": \"status\" is 3, not a string"));
+  WriteFileAtomic(summary, R"({"status": "complete", "final": {"return": "x"}})");
+  CHECK_THROWS_WITH(WriteReport(root.string()), Catch::Contains("final \"return\" is \"x\", not a number"));
+  WriteFileAtomic(summary, R"({"status": "complete", "env_steps": -4, "final": {}})");
+  CHECK_THROWS_WITH(WriteReport(root.string()), Catch::Contains("\"env_steps\" is -4, not a count"));
+  // A metrics cell that is not a number names the file, line and column.
+  const std::string csv = (root / "a" / "seed-0" / "metrics.csv").string();
+  WriteFileAtomic(csv, "step,update,return\n10,1,0.5\n20,x2,0.6\n");
+  CHECK_THROWS_WITH(ReadMetricsCsv(csv), Catch::Contains(csv + ":3: the update cell \"x2\" is not a number"));
+}
