@@ -299,6 +299,39 @@ Plan LoadPlan(const Json& input, const PlanOptions& o) {
   return plan;
 }
 
+namespace {
+// The JSON merge patch (RFC 7386) that turns `from` into `to`: changed keys, nested objects as
+// patches, removed keys as null.
+Json MergePatchFrom(const Json& from, const Json& to) {
+  if (!from.is_object() || !to.is_object()) return to;
+  Json patch = Json::object();
+  for (auto it = from.begin(); it != from.end(); ++it)
+    if (!to.contains(it.key())) patch[it.key()] = nullptr;
+  for (auto it = to.begin(); it != to.end(); ++it) {
+    if (!from.contains(it.key()))
+      patch[it.key()] = it.value();
+    else if (from[it.key()] != it.value())
+      patch[it.key()] = from[it.key()].is_object() && it.value().is_object() ? MergePatchFrom(from[it.key()], it.value())
+                                                                             : it.value();
+  }
+  return patch;
+}
+}  // namespace
+
+Json PlanToJson(const Plan& plan) {
+  if (plan.variants.size() == 1) return plan.variants[0].resolved;
+  auto base_of = [](const Experiment& e) {
+    Json j = e.resolved;
+    j.erase("variant");
+    return j;
+  };
+  Json doc = base_of(plan.variants.front());
+  Json variants = Json::object();
+  for (const Experiment& e : plan.variants) variants[e.variant] = MergePatchFrom(doc, base_of(e));
+  doc["variants"] = variants;
+  return doc;
+}
+
 Plan LoadPlanFile(const std::string& file, const PlanOptions& options) {
   const Json doc = LoadJsonFile(file);
   try {

@@ -101,6 +101,10 @@ struct Plan {
 
 Plan LoadPlan(const Json& doc, const PlanOptions& options = {});
 Plan LoadPlanFile(const std::string& file, const PlanOptions& options = {});
+// The plan as an experiment file that loads back to the same resolved variants: one variant's
+// resolved config; with several, the first variant's as the base and each variant a JSON merge
+// patch (RFC 7386) from it ("infobot validate" prints this).
+Json PlanToJson(const Plan& plan);
 
 // Applies one "path=value" override to `doc` (creating objects on the way). ConfigError at
 // "--set <path>" when the path crosses a non-object.

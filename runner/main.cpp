@@ -173,19 +173,13 @@ void AddHeatmapAndReport(CLI::App& app, Args& a) {
   a.report->add_option("EXPERIMENT_DIR", a.report_dir, "runs/<experiment>")->required();
 }
 
-// `infobot validate FILE`: each variant's resolved config on stdout (keyed by variant when there
-// are several), then "FILE: ok" on stderr.
+// `infobot validate FILE`: the resolved plan on stdout, itself a valid experiment file
+// (PlanToJson), then "FILE: ok" on stderr.
 void Validate(const std::string& file, const std::vector<std::string>& set) {
   infobot::runner::PlanOptions po;
   po.set = set;
   const auto plan = infobot::runner::LoadPlanFile(file, po);
-  if (plan.variants.size() == 1) {
-    std::cout << plan.variants[0].resolved.dump(2) << "\n";
-  } else {
-    infobot::Json all = infobot::Json::object();
-    for (const auto& v : plan.variants) all[v.variant] = v.resolved;
-    std::cout << all.dump(2) << "\n";
-  }
+  std::cout << infobot::runner::PlanToJson(plan).dump(2) << "\n";
   std::cerr << file << ": ok (" << plan.variants.size() << " variant(s))\n";
 }
 
@@ -197,9 +191,6 @@ int Train(const std::string& dir, bool resume) {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
-  // A file size limit (ulimit -f) then fails the write (EFBIG), reported as a full disk is,
-  // instead of killing the job mid-write.
-  signal(SIGXFSZ, SIG_IGN);
   try {
     return infobot::runner::TrainRun(dir, resume, &g_stop, std::cout);
   } catch (const std::exception& e) {
@@ -284,6 +275,9 @@ int RunCommand(Args& a, const char* argv0) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file size limit (ulimit -f) fails the write (EFBIG) that crosses it, reported as a full disk
+  // is, instead of killing the process mid-write (and leaving a temporary file behind).
+  signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"infobot: information-bottleneck RL scenarios and experiments"};
   app.require_subcommand(1);
   Args a;

@@ -42,6 +42,11 @@ std::string PrepareRenderDir(const scenarios::ScenarioPtr& scenario, const Rende
   if (!o.force && fs::exists(gif_path))
     throw ConfigError("--out", "'" + o.out_dir + "' already holds a render (episode.gif); pass --force to overwrite it "
                                                  "or choose another --out");
+  // An earlier render's frames go too: a shorter render must not leave frames of the longer one.
+  for (const auto& entry : fs::directory_iterator(o.out_dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() == 13 && name.rfind("frame_", 0) == 0 && name.substr(9) == ".png") fs::remove(entry.path(), ec);
+  }
   return gif_path;
 }
 
@@ -84,35 +89,41 @@ RenderResult RenderEpisodes(const scenarios::ScenarioPtr& scenario, const Render
   RenderResult result;
   result.gif = gif_path;
   result.actor = actor->Name();
-  auto frame = [&] {
-    INFOBOT_CHECK(env->Render(canvas));
-    gif.AddFrame(canvas);
-    if (o.pngs) {
-      char name[32];
-      std::snprintf(name, sizeof(name), "frame_%03d.png", result.frames);
-      const std::string path = (fs::path(o.out_dir) / name).string();
-      canvas.WritePng(path);
-      result.pngs.push_back(path);
-    }
-    ++result.frames;
-  };
-  for (int e = 0; e < o.episodes; ++e) {
-    env->Reset(io);
-    actor->EpisodeStart();
-    frame();
-    double ret = 0;
-    for (int t = 0; t < info.max_episode_steps; ++t) {
-      if (o.max_frames > 0 && result.frames >= o.max_frames) break;
-      actor->Act(obs.data(), goal.data(), disc.data(), cont.data());
-      const bool terminated = env->Step(io);
-      for (float r : reward) ret += r / info.num_agents();
+  try {  // a failure (a full disk) leaves no temporary GIF behind
+    auto frame = [&] {
+      INFOBOT_CHECK(env->Render(canvas));
+      gif.AddFrame(canvas);
+      if (o.pngs) {
+        char name[32];
+        std::snprintf(name, sizeof(name), "frame_%03d.png", result.frames);
+        const std::string path = (fs::path(o.out_dir) / name).string();
+        canvas.WritePng(path);
+        result.pngs.push_back(path);
+      }
+      ++result.frames;
+    };
+    for (int e = 0; e < o.episodes; ++e) {
+      env->Reset(io);
+      actor->EpisodeStart();
       frame();
-      if (terminated) break;
+      double ret = 0;
+      for (int t = 0; t < info.max_episode_steps; ++t) {
+        if (o.max_frames > 0 && result.frames >= o.max_frames) break;
+        actor->Act(obs.data(), goal.data(), disc.data(), cont.data());
+        const bool terminated = env->Step(io);
+        for (float r : reward) ret += r / info.num_agents();
+        frame();
+        if (terminated) break;
+      }
+      result.returns.push_back(ret);
+      if (o.max_frames > 0 && result.frames >= o.max_frames) break;
     }
-    result.returns.push_back(ret);
-    if (o.max_frames > 0 && result.frames >= o.max_frames) break;
+    gif.Close();
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(gif_tmp, ignored);
+    throw;
   }
-  gif.Close();
   fs::rename(gif_tmp, gif_path, ec);
   if (ec) throw RuntimeError("cannot move '" + gif_tmp + "' to '" + gif_path + "': " + ec.message());
   return result;

@@ -28,7 +28,16 @@ check list 0 "gridworld/tmaze" -- "$bin" list
 check list-table 0 "corridor_length" -- "$bin" list
 check list-int-range 0 "\[1, 100000\]" -- "$bin" list
 for preset in "$src"/scenarios/presets/*.json; do
-  check "validate-$(basename "$preset" .json)" 0 "ok" -- "$bin" validate "$preset"
+  name=$(basename "$preset" .json)
+  check "validate-$name" 0 "ok" -- "$bin" validate "$preset"
+  # The printed config is itself a valid experiment file that resolves to the same plan.
+  "$bin" validate "$preset" >"$tmp/$name.resolved.json" 2>/dev/null
+  "$bin" validate "$tmp/$name.resolved.json" >"$tmp/$name.again.json" 2>"$tmp/$name.again.err"
+  if cmp -s "$tmp/$name.resolved.json" "$tmp/$name.again.json"; then
+    echo "ok   validate-output-$name"
+  else
+    echo "FAIL validate-output-$name"; cat "$tmp/$name.again.err"; fail=1
+  fi
 done
 echo '{"name": "x", "scenario": {"name": "gridworld/tmaze", "params": {"num_agents": "three"}}}' >"$tmp/bad.json"
 check validate-bad 2 "bad.json:/scenario/params/num_agents: unknown key" -- "$bin" validate "$tmp/bad.json"
@@ -46,6 +55,14 @@ if [ "$(head -c 6 "$tmp/r/episode.gif" 2>/dev/null)" != "GIF89a" ] || [ ! -s "$t
   echo "FAIL render-files: no GIF89a or no 9th frame"; fail=1; else echo "ok   render-files"; fi
 check render-no-overwrite 2 "already holds a render" -- "$bin" render particles/mordatch --out "$tmp/r"
 check render-force 0 "episode.gif" -- "$bin" render particles/reference --no-png --force --out "$tmp/r"
+# --force with fewer frames: the earlier render's frames are gone, only the new ones remain.
+check render-force-fewer 0 "episode.gif (4 frames" -- "$bin" render particles/mordatch --max-frames 4 --force --out "$tmp/r"
+if [ "$(ls "$tmp/r"/frame_*.png | wc -l)" = 4 ]; then echo "ok   render-force-stale-frames"; else
+  echo "FAIL render-force-stale-frames: $(ls "$tmp/r")"; fail=1; fi
+# A render that cannot be written (a file size limit, as a full disk) leaves no episode.gif.tmp.
+(ulimit -f 4; "$bin" render particles/mordatch --max-frames 200 --no-png --out "$tmp/rf" >"$tmp/rf.out" 2>&1)
+if [ ! -e "$tmp/rf/episode.gif.tmp" ] && [ ! -e "$tmp/rf/episode.gif" ]; then echo "ok   render-write-failure"; else
+  echo "FAIL render-write-failure: $(ls "$tmp/rf")"; cat "$tmp/rf.out"; fail=1; fi
 for grid in tmaze multiroom findobj pacman ascii; do
   check "render-$grid" 0 "episode.gif (6 frames, random policy)" -- "$bin" render gridworld/$grid --max-frames 6 --no-png --out "$tmp/g-$grid"
 done
