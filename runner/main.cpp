@@ -18,6 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <climits>
+#include <limits>
 #include <filesystem>
 #include <iostream>
 #include <thread>
@@ -145,7 +146,7 @@ void AddRender(CLI::App& app, Args& a) {
   render->add_option("--param,-p", a.render_params, "scenario parameter override name=value (repeatable)");
   render->add_option("--out", ro.out_dir, "output folder (default renders/<scenario>)");
   render->add_option("--seed", a.render_seed, "seed (the episode instance 0 of a run with this seed starts with)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(int64_t{0}, std::numeric_limits<int64_t>::max()).description("an integer >= 0"));
   render->add_option("--episodes", ro.episodes, "episodes to play")->check(CLI::Range(1, 100));
   render->add_option("--max-frames", ro.max_frames, "stop after this many frames (0: no limit)")
       ->check(CLI::Range(0, 100000));

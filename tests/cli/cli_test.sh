@@ -69,6 +69,7 @@ done
 check render-ascii-map 0 "episode.gif" -- "$bin" render gridworld/ascii -p 'map=#####|#>.G#|#####' --no-png --out "$tmp/g-map"
 check render-ascii-bad-map 2 "unknown cell '?' at row 1, column 2" -- "$bin" render gridworld/ascii -p 'map=#####|#>?G#|#####' --out "$tmp/g-bad"
 check render-bad-param 2 "/scenario/params/num_agents: expected an integer in \[2, 6\]" -- "$bin" render particles/mordatch -p num_agents=9 --out "$tmp/b"
+check render-negative-seed 2 "Value -1 not in range 0 to 9223372036854775807" -- "$bin" render particles/mordatch --seed -1 --out "$tmp/b"
 check render-param-form 2 "expected name=value" -- "$bin" render particles/mordatch -p num_agents --out "$tmp/b"
 if [ $fail = 0 ]; then echo "cli: all passed"; fi
 exit $fail
