@@ -195,9 +195,10 @@ int Train(const std::string& dir, bool resume) {
   try {
     return infobot::runner::TrainRun(dir, resume, &g_stop, std::cout);
   } catch (const std::exception& e) {
-    // Leave the reason in the run's summary too (the launcher shows the log's last line).
+    // Leave the reason in the run's summary too (the launcher shows the log's last line), unless
+    // another process is training this run right now (its summary is not ours to change).
     std::cerr << "infobot: error: " << e.what() << "\n";
-    infobot::runner::MarkRunFailed(dir, e.what());
+    if (!infobot::runner::RunLock::Held(dir)) infobot::runner::MarkRunFailed(dir, e.what());
     return dynamic_cast<const infobot::ConfigError*>(&e) ? 2 : 1;
   }
 }

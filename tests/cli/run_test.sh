@@ -237,6 +237,11 @@ for _ in $(seq 1 300); do
   [ -n "$child" ] && [ -n "$(ls sig/tiny/*/seed-0/metrics.csv 2>/dev/null)" ] && break
   sleep 0.05
 done
+# A second trainer on the live run is refused, and leaves the live run's summary alone.
+sdir=$(dirname "$(ls sig/tiny/*/seed-0/metrics.csv 2>/dev/null | head -1)")
+"$bin" train "$sdir" >t2.out 2>t2.err; rc2=$?
+[ $rc2 = 1 ] && grep -q "being trained by another process" t2.err && grep -q '"running"' "$sdir/summary.json" &&
+  ok second-trainer-refused || bad "second-trainer-refused (exit $rc2)" t2.err "$sdir/summary.json"
 [ -n "$child" ] && kill -9 "$child"
 wait $pid; rc=$?
 gsum=$(ls sig/tiny/*/seed-0/summary.json 2>/dev/null | head -1)
