@@ -14,6 +14,11 @@ endif()
 
 option(INFOBOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(INFOBOT_TESTS "Build the tests" ON)
+option(INFOBOT_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; scripts/fuzz configures this)" OFF)
+if(INFOBOT_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "infobot: INFOBOT_FUZZ needs clang (libFuzzer); configure with -DCMAKE_CXX_COMPILER=clang++-14, "
+                      "as scripts/fuzz does")
+endif()
 
 # ccache when present. Precompiled headers need its pch sloppiness to hit the cache.
 find_program(CCACHE_PROGRAM ccache)
@@ -32,6 +37,7 @@ macro(infobot_need_package pkg debian)
 endmacro()
 
 infobot_need_package(nlohmann_json nlohmann-json3-dev)
+infobot_need_package(ZLIB zlib1g-dev)
 infobot_need_package(CLI11 libcli11-dev)
 infobot_need_package(box2d libbox2d-dev)
 infobot_need_package(Eigen3 libeigen3-dev)
@@ -62,6 +68,9 @@ add_subdirectory(agents)      # LibTorch: bottleneck, policies, trainers
 add_subdirectory(comm)        # LibTorch: the listener gate
 add_subdirectory(runner)      # experiment loader, launcher, run loop, report, the `infobot` CLI
 add_subdirectory(bench)       # benchmark executables
+if(INFOBOT_FUZZ)
+  add_subdirectory(fuzz)      # libFuzzer harnesses over the loaders (scripts/fuzz)
+endif()
 
 if(INFOBOT_TESTS)
   enable_testing()

@@ -3,24 +3,34 @@
 
 #include <cstdio>
 #include <cstring>
+#include <cmath>
 #include <fstream>
+#include <map>
 #include <iostream>
 #include <sstream>
 
 #include "agents/trainer.h"
 #include "core/error.h"
 #include "core/files.h"
+#include "core/zip_check.h"
 
 namespace infobot::agents {
 
 Json OpenCheckpoint(const std::string& path, const std::string& what, torch::serialize::InputArchive* archive) {
+  std::string bytes;
   {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw RuntimeError(what + " " + path + " does not exist or is not readable");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw RuntimeError(what + " " + path + " does not exist or is not readable");
+    std::ostringstream s;
+    s << in.rdbuf();
+    if (in.bad()) throw RuntimeError(what + " " + path + " cannot be read");
+    bytes = s.str();
   }
+  // LibTorch's reader trusts the file (a damaged one can crash it): the zip is checked first.
+  CheckZipIntegrity(bytes, what + " " + path);
   try {
-    archive->load_from(path);
-  } catch (const c10::Error& e) {
+    archive->load_from(bytes.data(), bytes.size());
+  } catch (const std::exception& e) {  // c10::Error, and TorchScript's parse errors in a damaged file
     throw RuntimeError(what + " " + path + " is corrupt or not an infobot checkpoint (cannot be read as one)");
   }
   c10::IValue meta_value;
@@ -59,7 +69,87 @@ void ReadEnvState(torch::serialize::InputArchive& archive, scenarios::VectorEnv&
 torch::Tensor ReadTensor(torch::serialize::InputArchive& archive, const std::string& key) {
   torch::Tensor x;
   archive.read(key, x);
-  return x;
+  // Contiguous: a file may hold any strides (an expanded tensor's storage is smaller than numel).
+  return x.contiguous();
+}
+
+namespace {
+
+// "float [4, 17]" for messages.
+std::string Describe(const torch::Tensor& t) {
+  if (!t.defined()) return "nothing";
+  std::string s = std::string(c10::toString(t.scalar_type())) + " [";
+  for (int64_t d = 0; d < t.dim(); ++d) s += (d ? ", " : "") + std::to_string(t.size(d));
+  return s + "]";
+}
+
+void CheckLike(const torch::Tensor& t, const torch::Tensor& like, const std::string& file, const std::string& what) {
+  if (!t.defined() || t.scalar_type() != like.scalar_type() || t.sizes() != like.sizes())
+    throw RuntimeError(file + " does not fit this run: its " + what + " is " + Describe(t) + ", this run's is " +
+                       Describe(like));
+  if (t.is_floating_point() && !torch::isfinite(t).all().item<bool>())
+    throw RuntimeError(file + " holds non-finite values in its " + what);
+}
+
+}  // namespace
+
+torch::Tensor ReadLike(torch::serialize::InputArchive& archive, const std::string& key, const torch::Tensor& like,
+                       const std::string& file) {
+  torch::Tensor t = ReadTensor(archive, key);
+  CheckLike(t, like, file, "entry \"" + key + "\"");
+  return t.contiguous();
+}
+
+void LoadModule(torch::serialize::InputArchive& archive, const std::string& key, torch::nn::Module& module,
+                const std::string& file) {
+  std::vector<std::pair<std::string, torch::Tensor>> want;  // empty tensors of this run's dtype and shape
+  for (const auto& p : module.named_parameters(true)) want.emplace_back(p.key(), torch::empty_like(p.value()));
+  for (const auto& b : module.named_buffers(true)) want.emplace_back(b.key(), torch::empty_like(b.value()));
+  torch::serialize::InputArchive sub;
+  archive.read(key, sub);
+  module.load(sub);
+  std::map<std::string, torch::Tensor> have;
+  for (const auto& p : module.named_parameters(true)) have[p.key()] = p.value();
+  for (const auto& b : module.named_buffers(true)) have[b.key()] = b.value();
+  for (const auto& [name, like] : want) CheckLike(have[name], like, file, key + " tensor \"" + name + "\"");
+}
+
+void LoadOptimizer(torch::serialize::InputArchive& archive, const std::string& key, torch::optim::Optimizer& optimizer,
+                   const std::string& file) {
+  const size_t groups_before = optimizer.param_groups().size();
+  torch::serialize::InputArchive sub;
+  archive.read(key, sub);
+  // LibTorch 1.13 reads the state only: the options (lr, eps, ...) stay this run's.
+  optimizer.load(sub);
+  auto& groups = optimizer.param_groups();
+  if (groups.size() != groups_before) throw RuntimeError(file + " holds another number of optimiser parameter groups");
+  for (size_t g = 0; g < groups.size(); ++g) {
+    for (const auto& p : groups[g].params()) {
+      auto found = optimizer.state().find(c10::guts::to_string(p.unsafeGetTensorImpl()));
+      if (found == optimizer.state().end()) continue;  // no step taken yet
+      const std::string what = "optimiser state";
+      auto like = [&](const torch::Tensor& t, bool required) {
+        if (required || t.defined()) CheckLike(t, p, file, what);
+      };
+      if (auto* r = dynamic_cast<torch::optim::RMSpropParamState*>(found->second.get())) {
+        if (r->step() < 0) throw RuntimeError(file + " holds a negative optimiser step count");
+        like(r->square_avg(), true), like(r->momentum_buffer(), false), like(r->grad_avg(), false);
+      } else if (auto* a = dynamic_cast<torch::optim::AdamParamState*>(found->second.get())) {
+        if (a->step() < 0) throw RuntimeError(file + " holds a negative optimiser step count");
+        like(a->exp_avg(), true), like(a->exp_avg_sq(), true), like(a->max_exp_avg_sq(), false);
+      }
+    }
+  }
+}
+
+std::array<int64_t, 3> ReadCounters(torch::serialize::InputArchive& archive, const std::string& file) {
+  const torch::Tensor c = ReadTensor(archive, "counters");
+  if (c.scalar_type() != torch::kInt64 || c.dim() != 1 || c.numel() != 3)
+    throw RuntimeError(file + " holds malformed counters (" + Describe(c) + ", expected Long [3])");
+  const std::array<int64_t, 3> out{c[0].item<int64_t>(), c[1].item<int64_t>(), c[2].item<int64_t>()};
+  for (int64_t v : out)
+    if (v < 0) throw RuntimeError(file + " holds a negative step, update or episode count");
+  return out;
 }
 
 torch::Tensor PackEpisodes(const std::deque<EpisodeRecord>& log) {
@@ -74,11 +164,19 @@ torch::Tensor PackEpisodes(const std::deque<EpisodeRecord>& log) {
   return episodes;
 }
 
-std::deque<EpisodeRecord> UnpackEpisodes(const torch::Tensor& t, size_t metrics) {
-  std::deque<EpisodeRecord> log;
-  const float* p = t.data_ptr<float>();
+std::deque<EpisodeRecord> UnpackEpisodes(const torch::Tensor& t, size_t metrics, const std::string& file) {
   const auto stride = static_cast<int64_t>(2 + metrics);
-  for (int64_t i = 0; i + stride <= t.numel(); i += stride) {
+  if (t.scalar_type() != torch::kFloat32 || t.dim() != 1 || t.numel() % stride != 0)
+    throw RuntimeError(file + " holds a malformed episode window (" + Describe(t) + ", expected float [k * " +
+                       std::to_string(stride) + "])");
+  std::deque<EpisodeRecord> log;
+  const auto c = t.contiguous();
+  const float* p = c.data_ptr<float>();
+  for (int64_t i = 0; i < c.numel(); i += stride) {
+    for (int64_t k = 0; k < stride; ++k)
+      if (!std::isfinite(p[i + k])) throw RuntimeError(file + " holds a non-finite value in its episode window");
+    if (p[i + 1] < 0 || p[i + 1] >= 2147483648.f)
+      throw RuntimeError(file + " holds an episode length out of range in its episode window");
     EpisodeRecord r;
     r.ret = p[i];
     r.length = static_cast<int>(p[i + 1]);
@@ -137,7 +235,8 @@ void Trainer::LoadCheckpoint(const std::string& path) {
   Json meta = OpenCheckpoint(path, "checkpoint", &archive);
   // Keys added to the format later read as their "absent" value in older files; those files named
   // their one possible head with a flag.
-  if (!meta.contains("heads") && meta.value("goal_predictor", false)) meta["heads"] = {"goal_predictor"};
+  if (!meta.contains("heads") && meta.contains("goal_predictor") && meta["goal_predictor"] == true)
+    meta["heads"] = {"goal_predictor"};
   // Files from before the bonus state was saved hold none: such a run continues with fresh counts.
   const bool bonus_state = meta.contains("bonus");
   if (!bonus_state && bonus_) meta["bonus"] = bonus_->name();
@@ -146,31 +245,32 @@ void Trainer::LoadCheckpoint(const std::string& path) {
   if (!bonus_state && bonus_)
     std::cerr << "note: checkpoint " << path << " predates saved bonus state; the " << bonus_->name()
               << " bonus continues with fresh visit counts, so this run does not continue the exact trajectory\n";
+  const std::string file = "checkpoint " + path;
   try {
-    torch::serialize::InputArchive net, opt;
-    archive.read("policy", net);
-    policy_->load(net);
+    LoadModule(archive, "policy", *policy_, file);
     FlattenParameters();  // loading gave the parameters new storage: point them back into the buffer
-    archive.read("optimizer", opt);
-    optimizer_->load(opt);
-    auto fresh = [&](const char* key) { return ReadTensor(archive, key); };
-    gen_.set_state(fresh("generator"));
+    LoadOptimizer(archive, "optimizer", *optimizer_, file);
+    gen_.set_state(ReadTensor(archive, "generator"));
     ReadEnvState(archive, env_);
-    const auto counters = fresh("counters");
-    env_steps_ = counters[0].item<int64_t>();
-    updates_ = counters[1].item<int64_t>();
-    episodes_ = counters[2].item<int64_t>();
-    obs_ = fresh("obs");
-    goal_ = fresh("goal");
-    if (hidden_.defined()) hidden_ = fresh("hidden");
-    episode_log_ = UnpackEpisodes(fresh("episodes"), env_.info().metric_names.size());
+    const auto counters = ReadCounters(archive, file);
+    env_steps_ = counters[0];
+    updates_ = counters[1];
+    episodes_ = counters[2];
+    obs_ = ReadLike(archive, "obs", obs_, file);
+    goal_ = ReadLike(archive, "goal", goal_, file);
+    if (hidden_.defined()) hidden_ = ReadLike(archive, "hidden", hidden_, file);
+    episode_log_ = UnpackEpisodes(ReadTensor(archive, "episodes"), env_.info().metric_names.size(), file);
     if (bonus_ && bonus_state) {
       torch::serialize::InputArchive b;
       archive.read("bonus", b);
       bonus_->Load(b);
     }
+  } catch (const RuntimeError&) {
+    throw;
   } catch (const c10::Error& e) {
     throw RuntimeError("checkpoint " + path + " is incomplete or corrupt: " + std::string(e.what_without_backtrace()));
+  } catch (const std::exception& e) {  // TorchScript's own errors in a damaged file
+    throw RuntimeError("checkpoint " + path + " is incomplete or corrupt: " + std::string(e.what()));
   }
 }
 

@@ -15,9 +15,9 @@
 //   bonus       the exploration bonus's state (agents/explore/bonus.h), when the run has one
 #pragma once
 
-#include <string>
-
+#include <array>
 #include <deque>
+#include <string>
 
 #include "agents/env_tensors.h"
 #include "agents/pch.h"
@@ -41,11 +41,32 @@ void CheckMetadata(const std::string& path, const Json& meta, const Json& want, 
 // the environments' state (Env::SaveState of every instance) as a uint8 entry "env_state", and back;
 void WriteEnvState(torch::serialize::OutputArchive& archive, const scenarios::VectorEnv& env);
 void ReadEnvState(torch::serialize::InputArchive& archive, scenarios::VectorEnv& env);
-// an entry read into a fresh tensor (InputArchive::read into a defined tensor calls set_(), which
-// needs the same dtype);
+// an entry read into a fresh, contiguous tensor (InputArchive::read into a defined tensor calls
+// set_(), which needs the same dtype);
 torch::Tensor ReadTensor(torch::serialize::InputArchive& archive, const std::string& key);
-// the episode window as one float tensor, (return, length, metrics...) per episode, and back.
+
+// Reading a damaged or hostile checkpoint safely (fuzz/checkpoint_fuzz.cpp tries). Each function
+// throws RuntimeError starting with `file` ("checkpoint runs/x/ckpt.pt") and naming the entry;
+// after a refusal the object read into is partly loaded and must not be used (every caller stops).
+//
+// An entry that must have `like`'s dtype and shape, with finite values when floating point;
+torch::Tensor ReadLike(torch::serialize::InputArchive& archive, const std::string& key, const torch::Tensor& like,
+                       const std::string& file);
+// `module`'s parameters and buffers from the sub-archive `key`: each must keep this run's dtype and
+// shape (LibTorch's Module::load would resize it to whatever the file holds) and be finite;
+void LoadModule(torch::serialize::InputArchive& archive, const std::string& key, torch::nn::Module& module,
+                const std::string& file);
+// the optimiser's state from `key`: every state tensor must match its parameter's dtype and shape
+// and be finite, with a step count >= 0 (RMSprop and Adam, the optimisers the trainers use; the
+// options, lr and eps, stay this run's: LibTorch 1.13's Optimizer::load does not read them);
+void LoadOptimizer(torch::serialize::InputArchive& archive, const std::string& key, torch::optim::Optimizer& optimizer,
+                   const std::string& file);
+// the counters entry, int64 [3] (env steps, updates, episodes), none negative.
+std::array<int64_t, 3> ReadCounters(torch::serialize::InputArchive& archive, const std::string& file);
+// the episode window as one float tensor, (return, length, metrics...) per episode, and back (a
+// window that is not float [k * (2 + metrics)] with finite values and lengths in [0, 2^31) is
+// refused).
 torch::Tensor PackEpisodes(const std::deque<EpisodeRecord>& window);
-std::deque<EpisodeRecord> UnpackEpisodes(const torch::Tensor& packed, size_t metrics);
+std::deque<EpisodeRecord> UnpackEpisodes(const torch::Tensor& packed, size_t metrics, const std::string& file);
 
 }  // namespace infobot::agents

@@ -61,13 +61,17 @@ void RandomAgent::LoadCheckpoint(const std::string& path) {
     std::memcpy(state, gen.data_ptr<int64_t>(), sizeof state);
     policy_.SetState(state);
     ReadEnvState(archive, env_);
-    const auto counters = fresh("counters");
-    env_steps_ = counters[0].item<int64_t>();
-    updates_ = counters[1].item<int64_t>();
-    episodes_ = counters[2].item<int64_t>();
-    episode_log_ = UnpackEpisodes(fresh("episodes"), env_.info().metric_names.size());
+    const auto counters = ReadCounters(archive, "checkpoint " + path);
+    env_steps_ = counters[0];
+    updates_ = counters[1];
+    episodes_ = counters[2];
+    episode_log_ = UnpackEpisodes(fresh("episodes"), env_.info().metric_names.size(), "checkpoint " + path);
+  } catch (const RuntimeError&) {
+    throw;
   } catch (const c10::Error& e) {
     throw RuntimeError("checkpoint " + path + " is incomplete or corrupt: " + std::string(e.what_without_backtrace()));
+  } catch (const std::exception& e) {  // TorchScript's own errors in a damaged file
+    throw RuntimeError("checkpoint " + path + " is incomplete or corrupt: " + std::string(e.what()));
   }
 }
 

@@ -1,7 +1,8 @@
 # cmake/InfobotTargets.cmake — the helpers every folder's CMakeLists uses.
 #
 #   infobot_flags               interface target: warnings (-Werror on our code only), the source
-#                               root on the include path, the sanitizers when INFOBOT_SANITIZE is on
+#                               root on the include path, the sanitizers when INFOBOT_SANITIZE is on,
+#                               and libFuzzer's coverage instrumentation with them when INFOBOT_FUZZ is
 #   infobot_registry_library()  a torch-free library whose objects register something from static
 #                               initialisers (scenarios, algorithm parameter tables): executables
 #                               link it whole, and nothing links it otherwise
@@ -13,10 +14,15 @@
 add_library(infobot_flags INTERFACE)
 target_compile_options(infobot_flags INTERFACE -Wall -Wextra -Werror)
 target_include_directories(infobot_flags INTERFACE ${PROJECT_SOURCE_DIR})
-if(INFOBOT_SANITIZE)
+if(INFOBOT_SANITIZE OR INFOBOT_FUZZ)
   target_compile_options(infobot_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                  -fno-sanitize-recover=undefined)
   target_link_options(infobot_flags INTERFACE -fsanitize=address,undefined)
+endif()
+if(INFOBOT_FUZZ)
+  # Coverage feedback in every library of ours; the harnesses themselves link -fsanitize=fuzzer
+  # (fuzz/CMakeLists.txt). Warnings stay on but are not errors: gcc's set is the contract.
+  target_compile_options(infobot_flags INTERFACE -fsanitize=fuzzer-no-link -Wno-error)
 endif()
 
 # Libraries with static registrations. Adding an environment folder (particles/, gridworld/,

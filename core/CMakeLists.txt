@@ -4,5 +4,6 @@ add_library(infobot_core STATIC
   error.cpp
   files.cpp
   json_reader.cpp
+  zip_check.cpp
 )
-target_link_libraries(infobot_core PUBLIC infobot_flags nlohmann_json::nlohmann_json)
+target_link_libraries(infobot_core PUBLIC infobot_flags nlohmann_json::nlohmann_json ZLIB::ZLIB)

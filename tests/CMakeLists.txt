@@ -12,6 +12,7 @@ add_executable(infobot_core_tests
   core/error_test.cpp
   core/files_test.cpp
   core/json_reader_test.cpp
+  core/zip_check_test.cpp
   scenarios/params_test.cpp
   scenarios/vector_env_test.cpp
   scenarios/conformance_test.cpp
@@ -38,6 +39,7 @@ add_executable(infobot_agents_tests
   agents/reinforce_test.cpp
   agents/decision_state_test.cpp
   agents/trainer_test.cpp
+  agents/checkpoint_test.cpp
   agents/algorithm_test.cpp
   agents/goal_provider_test.cpp
   agents/a2c_kernels_test.cpp

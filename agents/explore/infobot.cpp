@@ -19,12 +19,14 @@ std::shared_ptr<InfoBotBonus> InfoBotBonus::FromCheckpoint(const std::string& pa
                        "; this task has " + shape.ToJson().dump());
   Policy frozen(shape, options);
   try {
-    torch::serialize::InputArchive net;
-    archive.read("policy", net);
-    frozen->load(net);
+    LoadModule(archive, "policy", *frozen, "encoder checkpoint " + path);
+  } catch (const RuntimeError&) {
+    throw;
   } catch (const c10::Error& e) {
     throw RuntimeError("encoder checkpoint " + path + " is incomplete or corrupt: " +
                        std::string(e.what_without_backtrace()));
+  } catch (const std::exception& e) {  // TorchScript's own errors in a damaged file
+    throw RuntimeError("encoder checkpoint " + path + " is incomplete or corrupt: " + std::string(e.what()));
   }
   frozen->eval();
   for (auto& p : frozen->parameters()) p.set_requires_grad(false);

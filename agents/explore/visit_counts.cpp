@@ -49,6 +49,7 @@ void VisitCounts::Load(torch::serialize::InputArchive& archive) {
   torch::Tensor keys, counts;
   archive.read("keys", keys);
   archive.read("counts", counts);
+  keys = keys.contiguous(), counts = counts.contiguous();  // a file may hold any strides
   if (keys.dim() != 1 || counts.dim() != 1 || keys.numel() != counts.numel() || keys.scalar_type() != torch::kInt64 ||
       counts.scalar_type() != torch::kInt64)
     throw RuntimeError("the bonus's visit counts in the checkpoint are malformed (keys " +
