@@ -59,6 +59,7 @@ void RandomAgent::LoadCheckpoint(const std::string& path) {
       throw RuntimeError("checkpoint " + path + " holds a malformed generator state");
     uint64_t state[4];
     std::memcpy(state, gen.data_ptr<int64_t>(), sizeof state);
+    if (!Rng::ValidState(state)) throw RuntimeError("checkpoint " + path + " holds an all-zero generator state");
     policy_.SetState(state);
     ReadEnvState(archive, env_);
     const auto counters = ReadCounters(archive, "checkpoint " + path);

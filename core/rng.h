@@ -36,6 +36,9 @@ class Rng {
   // The full generator state (for checkpoints).
   void GetState(uint64_t out[4]) const { for (int i = 0; i < 4; ++i) out[i] = s_[i]; }
   void SetState(const uint64_t in[4]) { for (int i = 0; i < 4; ++i) s_[i] = in[i]; }
+  // xoshiro256's one invalid state is all zeros: Next() would return 0 forever (and UniformInt's
+  // rejection loop never end). A state read from a file is checked with this first.
+  static bool ValidState(const uint64_t s[4]) { return (s[0] | s[1] | s[2] | s[3]) != 0; }
   uint64_t Next() {
     const uint64_t result = Rotl(s_[1] * 5, 7) * 9;
     const uint64_t t = s_[1] << 17;

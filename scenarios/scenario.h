@@ -127,6 +127,7 @@ class StateReader {
   void GetRng(Rng& rng) {
     uint64_t s[4];
     for (auto& w : s) w = Get<uint64_t>();
+    if (!Rng::ValidState(s)) Refuse("random generator state", "all zeros, which xoshiro256 cannot leave");
     rng.SetState(s);
   }
   bool done() const { return pos_ == size_; }

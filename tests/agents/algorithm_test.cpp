@@ -3,9 +3,11 @@
 // episodes, and a checkpoint round trip reproduces its next updates exactly, seed for seed.
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <fstream>
 
 #include "agents/algorithm.h"
 #include "agents/trainer_registry.h"
+#include "fuzz/archive_tree.h"
 #include "scenarios/vector_env.h"
 
 using namespace infobot;
@@ -80,4 +82,18 @@ TEST_CASE("a checkpoint of one algorithm does not load into another", "[algorith
   CHECK_THROWS_WITH(a2c->LoadCheckpoint("algorithm_test_cross.pt"),
                     Catch::Contains("does not match this run: its algorithm is \"random\", this run's is \"a2c\""));
   std::remove("algorithm_test_cross.pt");
+}
+
+TEST_CASE("the random agent refuses an all-zero generator state in its checkpoint", "[algorithm][checkpoint]") {
+  const auto s = scenarios::MakeScenario("gridworld/tmaze");
+  scenarios::VectorEnv env_a(s, 4, 1), env_b(s, 4, 1);
+  auto random = MakeAgent(env_a, Config("random"), 1);
+  random->Update();
+  random->SaveCheckpoint("algorithm_test_zero.pt");
+  auto tree = fuzz::ReadTreeFile("algorithm_test_zero.pt");
+  fuzz::FindNode(tree, {"generator"})->tensor.zero_();
+  std::ofstream("algorithm_test_zero.pt", std::ios::binary) << fuzz::TreeBytes(tree);
+  auto b = MakeAgent(env_b, Config("random"), 1);
+  CHECK_THROWS_WITH(b->LoadCheckpoint("algorithm_test_zero.pt"), Catch::Contains("all-zero generator state"));
+  std::remove("algorithm_test_zero.pt");
 }

@@ -55,3 +55,17 @@ TEST_CASE("an episode that terminates on its last allowed step is terminated and
   CHECK_FALSE(env.TimeLimitEnd(0));  // not bootstrapped: the episode did end
   CHECK(env.episode_length()[0] == 2);
 }
+
+TEST_CASE("a saved generator state of all zeros is refused (xoshiro256 would return 0 forever)", "[vector_env]") {
+  // Found by fuzz/env_state_fuzz.cpp: such a state hung the next Reset in UniformInt's rejection loop.
+  StateWriter w;
+  for (int i = 0; i < 4; ++i) w.Put(uint64_t{0});
+  StateReader r(w.bytes.data(), w.bytes.size());
+  Rng rng(1);
+  CHECK_THROWS_WITH(r.GetRng(rng), Catch::Contains("random generator state is all zeros"));
+  StateWriter ok;
+  ok.PutRng(Rng(5));
+  StateReader r2(ok.bytes.data(), ok.bytes.size());
+  CHECK_NOTHROW(r2.GetRng(rng));
+  CHECK(rng.Next() == Rng(5).Next());
+}
