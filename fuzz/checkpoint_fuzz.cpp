@@ -168,25 +168,21 @@ void MakeTargets() {
   const std::string presets = std::string(INFOBOT_SOURCE_DIR) + "/scenarios/presets/";
   for (const char* file : {"tmaze_compare", "tmaze_random", "comm_compare", "comm_reference", "mordatch_random",
                            "multiroom_generalisation", "findobj_generalisation", "pacman_generalisation"}) {
-    // Narrow layers: the readers do not depend on the width, and small files fuzz ~20x faster.
-    runner::PlanOptions options, narrow;
+    runner::PlanOptions options;
     options.set = {"budget.num_envs=4"};
-    narrow.set = {"budget.num_envs=4",          "agent.network.feature_dim=8", "agent.network.actor_hidden=[8]",
-                  "agent.network.critic_hidden=[8]", "agent.network.encoder_hidden=[8]", "agent.network.z_dim=2"};
-    runner::Plan plan;
-    try {
-      plan = runner::LoadPlanFile(presets + file + ".json", narrow);
-    } catch (const ConfigError&) {  // an agent without a network (the random agent)
-      plan = runner::LoadPlanFile(presets + file + ".json", options);
-    }
+    const runner::Plan plan = runner::LoadPlanFile(presets + file + ".json", options);
     for (const runner::Experiment& e : plan.variants) {
       Target t;
       t.name = std::string(file) + "/" + e.variant;
       t.experiment = e;
+      // Narrow layers (after the variants' own network settings): the readers do not depend on
+      // the width, and small files fuzz several times faster.
+      agents::NetworkOptions& net = t.experiment.agent.network;
+      net.feature_dim = 8, net.actor_hidden = {8}, net.critic_hidden = {8}, net.encoder_hidden = {8}, net.z_dim = 2;
       t.env = std::make_shared<scenarios::VectorEnv>(e.scenario, e.num_envs, 1);
       const std::string path = std::string(dir) + "/" + file + "-" + e.variant + ".pt";
       {
-        std::unique_ptr<agents::Agent> agent = runner::MakeRunAgent(e, 1, *t.env);
+        std::unique_ptr<agents::Agent> agent = runner::MakeRunAgent(t.experiment, 1, *t.env);
         agent->Update();
         agent->Update();
         agent->SaveCheckpoint(path);
