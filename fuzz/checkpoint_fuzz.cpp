@@ -65,8 +65,11 @@ torch::Tensor NewTensor(FuzzedDataProvider& in, const torch::Tensor& old) {
     case 1: {  // another shape, the old values repeated into it
       std::vector<int64_t> shape(in.ConsumeIntegralInRange(0, 3));
       int64_t numel = 1;
-      for (auto& d : shape) numel *= (d = in.ConsumeIntegralInRange<int64_t>(0, 2 * std::max<int64_t>(old.numel(), 2)));
-      if (numel > (1 << 22)) return old;
+      for (auto& d : shape) {
+        d = in.ConsumeIntegralInRange<int64_t>(0, 2 * std::max<int64_t>(old.numel(), 2));
+        if (d > 0 && numel > (int64_t{1} << 22) / d) return old;  // too big to be worth an input
+        numel *= d;
+      }
       auto flat = old.reshape({-1});
       if (flat.numel() == 0 || numel == 0) return torch::zeros(shape, old.options());
       return flat.repeat({numel / flat.numel() + 1}).slice(0, 0, numel).reshape(shape).clone();
