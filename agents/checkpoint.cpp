@@ -69,6 +69,7 @@ void ReadEnvState(torch::serialize::InputArchive& archive, scenarios::VectorEnv&
 torch::Tensor ReadTensor(torch::serialize::InputArchive& archive, const std::string& key) {
   torch::Tensor x;
   archive.read(key, x);
+  CheckInStorage(x, "checkpoint entry \"" + key + "\"");
   // Contiguous: a file may hold any strides (an expanded tensor's storage is smaller than numel).
   return x.contiguous();
 }
@@ -83,10 +84,30 @@ std::string Describe(const torch::Tensor& t) {
   return s + "]";
 }
 
+}  // namespace
+
+void CheckInStorage(const torch::Tensor& t, const std::string& what) {
+  // LibTorch's reader builds a tensor from the file's sizes, strides and offset without checking
+  // them against the storage it read (fuzz/checkpoint_fuzz.cpp found the segfault).
+  if (!t.defined() || t.numel() == 0) return;
+  int64_t last = t.storage_offset();
+  bool ok = last >= 0;
+  for (int64_t d = 0; d < t.dim() && ok; ++d) {
+    ok = t.stride(d) >= 0 && t.stride(d) <= (int64_t{1} << 40) && t.size(d) <= (int64_t{1} << 40);
+    last += (t.size(d) - 1) * t.stride(d);
+  }
+  const auto have = static_cast<int64_t>(t.storage().nbytes() / static_cast<size_t>(t.element_size()));
+  if (!ok || !t.storage().data() || last >= have)
+    throw RuntimeError(what + " points past the end of its storage (a damaged or crafted file)");
+}
+
+namespace {
+
 void CheckLike(const torch::Tensor& t, const torch::Tensor& like, const std::string& file, const std::string& what) {
   if (!t.defined() || t.scalar_type() != like.scalar_type() || t.sizes() != like.sizes())
     throw RuntimeError(file + " does not fit this run: its " + what + " is " + Describe(t) + ", this run's is " +
                        Describe(like));
+  CheckInStorage(t, file + " is corrupt: its " + what);
   if (t.is_floating_point() && !torch::isfinite(t).all().item<bool>())
     throw RuntimeError(file + " holds non-finite values in its " + what);
 }

@@ -49,7 +49,10 @@ torch::Tensor ReadTensor(torch::serialize::InputArchive& archive, const std::str
 // throws RuntimeError starting with `file` ("checkpoint runs/x/ckpt.pt") and naming the entry;
 // after a refusal the object read into is partly loaded and must not be used (every caller stops).
 //
-// An entry that must have `like`'s dtype and shape, with finite values when floating point;
+// A tensor read from a file whose sizes, strides and offset reach past its storage is refused
+// ("<what> points past the end of its storage"): LibTorch's reader does not check them;
+void CheckInStorage(const torch::Tensor& t, const std::string& what);
+// an entry that must have `like`'s dtype and shape, with finite values when floating point;
 torch::Tensor ReadLike(torch::serialize::InputArchive& archive, const std::string& key, const torch::Tensor& like,
                        const std::string& file);
 // `module`'s parameters and buffers from the sub-archive `key`: each must keep this run's dtype and

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <vector>
 
+#include "agents/checkpoint.h"
+
 #include "core/error.h"
 
 namespace infobot::agents {
@@ -49,6 +51,7 @@ void VisitCounts::Load(torch::serialize::InputArchive& archive) {
   torch::Tensor keys, counts;
   archive.read("keys", keys);
   archive.read("counts", counts);
+  CheckInStorage(keys, "the bonus's visit count keys"), CheckInStorage(counts, "the bonus's visit counts");
   keys = keys.contiguous(), counts = counts.contiguous();  // a file may hold any strides
   if (keys.dim() != 1 || counts.dim() != 1 || keys.numel() != counts.numel() || keys.scalar_type() != torch::kInt64 ||
       counts.scalar_type() != torch::kInt64)

@@ -9,6 +9,7 @@
 #include <functional>
 
 #include "agents/a2c.h"
+#include "agents/checkpoint.h"
 #include "agents/explore/infobot.h"
 #include "agents/ppo.h"
 #include "fuzz/archive_tree.h"
@@ -221,4 +222,20 @@ TEST_CASE("a damaged checkpoint file is refused before LibTorch reads it", "[che
   CHECK_THROWS_WITH(InfoBotBonus::FromCheckpoint(edited, testing::ShapeOf(a.env), 1.0),
                     Catch::Contains("does not fit this run: its policy tensor"));
   for (const char* f : {"checkpoint_test_good.pt", "checkpoint_test_cut.pt", "checkpoint_test_encoder.pt"}) std::remove(f);
+}
+
+TEST_CASE("a tensor whose sizes and strides reach past its storage is refused before it is read", "[checkpoint]") {
+  // LibTorch's reader builds tensors from the file's sizes, strides and offset unchecked; the
+  // checkpoint fuzzer found a parameter that segfaulted the finiteness check.
+  torch::Tensor t = torch::zeros({4});
+  CHECK_NOTHROW(CheckInStorage(t, "x"));
+  CHECK_NOTHROW(CheckInStorage(torch::zeros({3, 4}).transpose(0, 1), "x"));
+  CHECK_NOTHROW(CheckInStorage(torch::zeros({1}).expand({5, 7}), "x"));
+  CHECK_NOTHROW(CheckInStorage(torch::zeros({0}), "x"));
+  const int64_t size8[] = {8}, stride1[] = {1};
+  t.unsafeGetTensorImpl()->set_sizes_and_strides(c10::IntArrayRef(size8), c10::IntArrayRef(stride1));
+  CHECK_THROWS_WITH(CheckInStorage(t, "entry x"), Catch::StartsWith("entry x points past the end of its storage"));
+  torch::Tensor u = torch::zeros({4});
+  u.unsafeGetTensorImpl()->set_storage_offset(2);
+  CHECK_THROWS_WITH(CheckInStorage(u, "entry u"), Catch::Contains("points past the end of its storage"));
 }
