@@ -15,7 +15,6 @@
 // evaluates safely. Bugs: any other exception, an INFOBOT_CHECK failure, a sanitizer report.
 #include <unistd.h>
 
-#include <map>
 #include <sstream>
 
 #include "agents/explore/infobot.h"

@@ -10,7 +10,6 @@
 // steps. At exit the harness prints how many inputs reached each scenario and how many loaded.
 #include <cmath>
 #include <cstring>
-#include <map>
 
 #include "core/rng.h"
 #include "fuzz/fuzz_util.h"
