@@ -2,6 +2,7 @@
 #include "agents/options.h"
 
 #include "agents/algorithm.h"
+#include "agents/kernels/gemm.h"
 
 #include "core/error.h"
 
@@ -58,6 +59,7 @@ Json AgentConfig::ToJson() const {
   Json j{{"algorithm", algorithm}};
   if (!AlgorithmRegistry::Get().Find(algorithm)->learns) return j;
   j["fast"] = fast;
+  j["matmul"] = matmul;
   j["network"] = network.ToJson();
   j["options"] = options.ToJson();
   j["comm"] = Json{{"mode", comm.mode}};
@@ -82,6 +84,7 @@ AgentConfig AgentConfig::FromJson(const Json& j, const std::string& path) {
     return c;
   }
   c.fast = r.Bool("fast", c.fast);
+  c.matmul = r.Choice("matmul", c.matmul, {kernels::kMatmulNames.begin(), kernels::kMatmulNames.end()});
   if (const Json* n = r.Optional("network")) c.network = NetworkOptions::FromJson(*n, r.PathOf("network"));
   const Json* o = r.Optional("options");
   c.options = spec.options.Resolve(o ? *o : Json(), r.PathOf("options"));

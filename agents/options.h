@@ -133,6 +133,10 @@ struct AgentConfig {
   // a result looks wrong. The two draw their random numbers differently, so a seed gives another
   // trajectory on each.
   bool fast = true;
+  // The kernels' matrix-product backend (agents/kernels/gemm.h: "libxsmm", "openblas", "blis",
+  // "eigen"; docs/algorithms.md). Used where the kernels run (fast); LibTorch's own operators
+  // always call the system BLAS. Backends round differently, so each gives its own trajectory.
+  std::string matmul = "libxsmm";
 
   // The resolved block: every default filled in, only the chosen algorithm's options.
   Json ToJson() const;

@@ -57,8 +57,9 @@ Json NetworkShape::ToJson() const {
   return j;
 }
 
-PolicyImpl::PolicyImpl(const NetworkShape& shape, const NetworkOptions& options, bool kernels)
-    : shape_(shape), options_(options), kernels_(kernels) {
+PolicyImpl::PolicyImpl(const NetworkShape& shape, const NetworkOptions& options, bool kernels,
+                       kernels::Matmul matmul)
+    : shape_(shape), options_(options), kernels_(kernels), matmul_(matmul) {
   int obs_flat = 1;
   for (int d : shape_.obs_shape) obs_flat *= d;
   if (options_.body == "mlp") {
@@ -252,6 +253,7 @@ bool PolicyImpl::KernelLayout(kernels::Net* net, bool grads) {
   n.critic.push_back(KernelLayer(*value_, grads));
   n.agents = shape_.agents;
   n.central = central();
+  n.matmul = matmul_;
   *net = std::move(n);
   return true;
 }

@@ -45,8 +45,10 @@ class PolicyImpl : public torch::nn::Module {
  public:
   // `kernels` (the run's agent.fast): Infer runs the mlp body on the raw-buffer kernels
   // (agents/kernels/) and A2C takes its kernel backend (a2c.h); false runs LibTorch throughout.
+  // `matmul` (the run's agent.matmul): the kernels' matrix-product backend (kernels/gemm.h).
   // Fixed at construction, never a process-wide setting.
-  PolicyImpl(const NetworkShape& shape, const NetworkOptions& options, bool kernels = true);
+  PolicyImpl(const NetworkShape& shape, const NetworkOptions& options, bool kernels = true,
+             kernels::Matmul matmul = kernels::kDefaultMatmul);
 
   // One step for N rows. `hidden`: [N, H] for the gru body (ignored otherwise). `eps`: [N, z_dim]
   // standard-normal noise for the bottleneck sample, or undefined for the mean (evaluation).
@@ -83,6 +85,7 @@ class PolicyImpl : public torch::nn::Module {
   int z_dim() const { return options_.z_dim; }
   const NetworkOptions& options() const { return options_; }
   bool kernels() const { return kernels_; }
+  kernels::Matmul matmul() const { return matmul_; }
   const NetworkShape& shape() const { return shape_; }
   Bottleneck bottleneck() const { return bottleneck_; }
 
@@ -97,6 +100,7 @@ class PolicyImpl : public torch::nn::Module {
   NetworkShape shape_;
   NetworkOptions options_;
   bool kernels_ = true;
+  kernels::Matmul matmul_ = kernels::kDefaultMatmul;
   int state_dim_ = 0;
   torch::nn::Sequential cnn_{nullptr};
   torch::nn::Linear feature_{nullptr};

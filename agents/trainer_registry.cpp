@@ -35,7 +35,7 @@ Policy MakePolicy(const scenarios::VectorEnv& env, const AgentConfig& config, ui
   // EnvTensors only reads the spaces here; the constructor does not touch the buffers.
   EnvTensors io(const_cast<scenarios::VectorEnv&>(env));
   torch::manual_seed(seed);
-  return Policy(io.shape(), config.network, config.fast);
+  return Policy(io.shape(), config.network, config.fast, kernels::ParseMatmul(config.matmul));
 }
 
 }  // namespace infobot::agents

@@ -1,26 +1,29 @@
-// bench/gemm_bench.cpp — single-thread float32 matrix products on the dense layers' shapes, four
-// backends: the system BLAS (OpenBLAS, through libblas.so.3's cblas_sgemm, exactly as
-// agents/kernels/dense.cpp calls it), BLIS (its native typed bli_sgemm), libxsmm (JIT kernels from
-// libxsmm_smmdispatch) and Eigen (maps of the row-major buffers, noalias() products).
+// bench/gemm_bench.cpp — single-thread float32 matrix products on the presets' dense-layer
+// shapes, through the kernels' own entry point (agents/kernels/gemm.h Gemm) on each of its four
+// backends: libxsmm (JIT kernels), OpenBLAS (the system BLAS, libblas.so.3), BLIS (loaded privately)
+// and Eigen. Its CSV is bench/results/gemm.csv; docs/performance.md's table is made from it.
 //   build/infobot_bench_gemm [--seconds-per-case S] [--csv FILE] [--openblas-core NAME]
 // Every product is row-major C[m, n] = beta C + op(A)[m, k] op(B)[k, n] with the transposes and the
 // beta of the real kernels (dense.cpp Linear and BackwardStack): forward y = x W^T (NoTrans x Trans,
-// beta 1: the bias is preloaded), weight gradient dW = dY^T X (Trans x NoTrans, beta 0), input
-// gradient dX = dY W (NoTrans x NoTrans, beta 0). Each backend's result is checked against a
+// beta 1: the bias is preloaded; on W^T stored for libxsmm, as Linear multiplies after
+// Workspace::Begin), weight gradient dW = dY^T X (Trans x NoTrans, beta 0), input gradient
+// dX = dY W (NoTrans x NoTrans, beta 0). Each backend's result is checked against a
 // double-precision triple loop before it is timed. The backends are timed round-robin (the first
 // one rotates each round) and each one's median over the rounds is reported, so that the machine's
-// speed drift hits all of them alike. The peak is a 1024^3 sgemm (OpenBLAS and BLIS, best of a few),
-// measured before and after the cases; the larger is used. A register-only FMA loop gives the
+// speed drift hits all of them alike. The peak is a 1024^3 sgemm (OpenBLAS and libxsmm, best of a
+// few), measured before and after the cases; the larger is used. A register-only FMA loop gives the
 // core's arithmetic ceiling besides. One thread: each library is set to one thread in code, and the
-// bench restarts itself once without the libraries' environment variables (CleanEnvironment).
-// About 570 lines, past the usual 500: the environment restart and the FMA ceiling belong with the
-// measurement they make honest, and splitting one benchmark across files would hide its loop.
+// bench restarts itself once without the libraries' environment variables (CleanEnvironment), so
+// that OpenBLAS runs the kernels its own CPU detection picks (--openblas-core sets one instead).
+// About 500 lines: the environment restart and the FMA ceiling belong with the measurement they
+// make honest, and splitting one benchmark across files would hide its loop.
 #include <dlfcn.h>
 #include <immintrin.h>
 #include <strings.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -32,29 +35,18 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-// blis.h without its BLAS and CBLAS prototypes (the library still exports them, see
-// SetUpLibraries): cblas_sgemm below is the system BLAS's, declared as dense.cpp declares it.
-#define BLIS_DISABLE_BLAS
-#define BLIS_DISABLE_CBLAS
-#include <blis.h>
-#include <libxsmm.h>
-
-// The CBLAS entry point of the system BLAS (libblas.so.3), declared as in agents/kernels/dense.cpp:
-// Debian ships no cblas.h for it.
-extern "C" void cblas_sgemm(int order, int trans_a, int trans_b, int m, int n, int k, float alpha, const float* a,
-                            int lda, const float* b, int ldb, float beta, float* c, int ldc);
+#include "agents/kernels/gemm.h"
 
 namespace {
 
-constexpr int kRowMajor = 101, kNoTrans = 111, kTrans = 112;
+namespace kernels = infobot::agents::kernels;
+using kernels::Matmul;
 constexpr int kRounds = 9;           // timing rounds per case, every backend once per round
 constexpr double kTolerance = 1e-3;  // max |C - C_ref| allowed, relative to max |C_ref|
-enum Backend { kOpenBlas, kBlis, kXsmm, kEigen, kBackends };
-const char* const kNames[kBackends] = {"OpenBLAS", "BLIS", "libxsmm", "Eigen"};
+constexpr int kBackends = static_cast<int>(kernels::kMatmulNames.size());  // in kernels::Matmul's order
+const char* Name(int b) { return kernels::MatmulName(static_cast<Matmul>(b)); }
 
 using Clock = std::chrono::steady_clock;
-using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 [[noreturn]] void Die(const std::string& msg) {
   std::fprintf(stderr, "infobot_bench_gemm: %s\n", msg.c_str());
@@ -88,6 +80,56 @@ std::vector<Gemm> LayerProducts(int rows, int in, int out) {
   };
 }
 
+// The A2C networks of the presets (scenarios/presets/*.json: 16 environments, 5-step rollouts, the
+// default network; comm_* with the learned prior and the central critic), as infobot_bench_train
+// prints their layers (in x out). Rows: the rollout's forward passes see one step's rows (16 for
+// the grids, 32 for two particle agents), the critic's forward pass the update's rows plus the
+// bootstrap step's, and the backward products the update's rows (5 steps).
+struct PresetNet {
+  const char* presets;
+  int step_rows;
+  std::vector<std::array<int, 3>> layers;  // in, out, 1 for the critic's layers
+};
+
+const std::vector<PresetNet>& PresetNets() {
+  static const std::vector<PresetNet> nets = {
+      {"tmaze_compare", 16, {{11, 64, 0}, {64, 32, 0}, {25, 128, 0}, {128, 128, 0}, {128, 4, 0},
+                             {11, 128, 1}, {128, 128, 1}, {128, 1, 1}}},
+      {"multiroom_generalisation", 16, {{186, 64, 0}, {64, 32, 0}, {200, 128, 0}, {128, 128, 0}, {128, 7, 0},
+                                        {186, 128, 1}, {128, 128, 1}, {128, 1, 1}}},
+      {"findobj_generalisation", 16, {{993, 64, 0}, {64, 32, 0}, {1000, 128, 0}, {128, 128, 0}, {128, 7, 0},
+                                      {993, 128, 1}, {128, 128, 1}, {128, 1, 1}}},
+      {"pacman_generalisation", 16, {{52, 64, 0}, {64, 32, 0}, {66, 128, 0}, {128, 128, 0}, {128, 4, 0},
+                                     {52, 128, 1}, {128, 128, 1}, {128, 1, 1}}},
+      {"comm_reference", 32, {{21, 64, 0}, {64, 32, 0}, {11, 64, 0}, {27, 128, 0}, {128, 128, 0}, {128, 15, 0},
+                              {42, 128, 1}, {128, 128, 1}, {128, 1, 1}}},
+      {"comm_compare", 32, {{60, 64, 0}, {64, 32, 0}, {40, 64, 0}, {56, 128, 0}, {128, 128, 0}, {128, 34, 0},
+                            {120, 128, 1}, {128, 128, 1}, {128, 1, 1}}},
+  };
+  return nets;
+}
+
+// Every product of every preset's layers, each (rows, in, out, product) once.
+std::vector<Gemm> PresetProducts() {
+  std::vector<Gemm> out;
+  for (const PresetNet& net : PresetNets())
+    for (const auto& [in, o, critic] : net.layers) {
+      const int update_rows = 5 * net.step_rows, fwd_rows = critic ? update_rows + net.step_rows : net.step_rows;
+      for (const Gemm& g : LayerProducts(fwd_rows, in, o))
+        if (std::strcmp(g.product, "fwd") == 0) out.push_back(g);
+      for (const Gemm& g : LayerProducts(update_rows, in, o))
+        if (std::strcmp(g.product, "fwd") != 0) out.push_back(g);
+    }
+  std::vector<Gemm> unique;
+  for (const Gemm& g : out) {
+    bool seen = false;
+    for (const Gemm& u : unique)
+      seen |= u.rows == g.rows && u.in == g.in && u.out == g.out && std::strcmp(u.product, g.product) == 0;
+    if (!seen) unique.push_back(g);
+  }
+  return unique;
+}
+
 struct Operands {
   std::vector<float> a;   // A as stored: [k, m] if trans_a, else [m, k]
   std::vector<float> b;   // B as stored: [n, k] if trans_b, else [k, n]
@@ -106,98 +148,26 @@ Operands RandomOperands(const Gemm& g, std::mt19937& rng) {
 struct Runner {
   std::function<void()> call;
   std::vector<float> c;          // C [m, n]
-  std::vector<float> copy_a;     // libxsmm without a transposing kernel: op(A) [m, k], made once, untimed
-  std::vector<float> copy_b;     // the same for op(B) [k, n]
-  bool transposed_copy = false;  // timed on copy_a / copy_b rather than with the transpose
-  bool available = true;
+  std::vector<float> wt;         // fwd with transposed weights: W^T [in, out], made once, untimed
+  bool transposed_copy = false;  // timed on wt (as kernels::Linear multiplies after Workspace::Begin)
 };
 
-void SetUpOpenBlas(const Gemm& g, const Operands& o, Runner& r) {
+// The product through agents/kernels/gemm.h, exactly as the kernels call it: the forward product on
+// W^T stored for a backend that wants transposed weights (Workspace::Begin makes that copy once per
+// rollout; its cost is in the whole A2C step, bench/train_bench.cpp).
+void SetUp(Matmul mm, const Gemm& g, const Operands& o, Runner& r) {
   r.c.assign(Sz(g.m, g.n), 0.f);
   const float *a = o.a.data(), *b = o.b.data();
   float* c = r.c.data();
-  const int ta = g.trans_a ? kTrans : kNoTrans, tb = g.trans_b ? kTrans : kNoTrans;
-  r.call = [=] { cblas_sgemm(kRowMajor, ta, tb, g.m, g.n, g.k, 1.f, a, g.lda(), b, g.ldb(), g.beta, c, g.n); };
-}
-
-// Row-major for BLIS: row stride = leading dimension, column stride 1.
-void SetUpBlis(const Gemm& g, const Operands& o, Runner& r) {
-  r.c.assign(Sz(g.m, g.n), 0.f);
-  float* a = const_cast<float*>(o.a.data());  // bli_sgemm's prototype is not const-correct; it only reads
-  float* b = const_cast<float*>(o.b.data());
-  float* c = r.c.data();
-  const trans_t ta = g.trans_a ? BLIS_TRANSPOSE : BLIS_NO_TRANSPOSE,
-                tb = g.trans_b ? BLIS_TRANSPOSE : BLIS_NO_TRANSPOSE;
-  r.call = [=] {
-    float alpha = 1.f, beta = g.beta;
-    bli_sgemm(ta, tb, g.m, g.n, g.k, &alpha, a, g.lda(), 1, b, g.ldb(), 1, &beta, c, g.n, 1);
-  };
-}
-
-// dst [cols, rows] = src^T, src [rows, cols] row-major.
-void Transpose(const std::vector<float>& src, int rows, int cols, std::vector<float>& dst) {
-  dst.resize(Sz(rows, cols));
-  for (int i = 0; i < rows; ++i)
-    for (int j = 0; j < cols; ++j) dst[Sz(j, rows) + i] = src[Sz(i, cols) + j];
-}
-
-// Column-major kernel C^T [n, m] = first [n, k] . second [k, m] (ld of C^T: n).
-libxsmm_smmfunction XsmmDispatch(const Gemm& g, libxsmm_blasint ld_first, libxsmm_blasint ld_second, int flags) {
-  const libxsmm_blasint ldc = g.n;
-  const float alpha = 1.f, beta = g.beta;
-  const int prefetch = LIBXSMM_GEMM_PREFETCH_NONE;
-  return libxsmm_smmdispatch(g.n, g.m, g.k, &ld_first, &ld_second, &ldc, &alpha, &beta, &flags, &prefetch);
-}
-
-// libxsmm is column-major: the row-major C [m, n] is the column-major C^T [n, m] = op(B)^T op(A)^T,
-// so the kernel takes B first and A second. A row-major buffer read column-major is its transpose,
-// so B as stored needs the kernel's TRANS_A exactly when the row-major product transposes B, and A
-// needs TRANS_B when it transposes A. Where libxsmm has no such kernel (dispatch returns NULL;
-// 1.17 JITs no TRANS_A), the transposed operand is copied once here, outside the timed loop.
-void SetUpXsmm(const Gemm& g, const Operands& o, Runner& r) {
-  r.c.assign(Sz(g.m, g.n), 0.f);
-  const float* first = o.b.data();   // the kernel's A: B as stored
-  const float* second = o.a.data();  // the kernel's B: A as stored
-  libxsmm_blasint ld_first = g.ldb(), ld_second = g.lda();
-  const int flags = (g.trans_b ? static_cast<int>(LIBXSMM_GEMM_FLAG_TRANS_A) : 0) |
-                    (g.trans_a ? static_cast<int>(LIBXSMM_GEMM_FLAG_TRANS_B) : 0);
-  libxsmm_smmfunction kernel = XsmmDispatch(g, ld_first, ld_second, flags);
-  if (kernel == nullptr && flags != 0) {
-    if (g.trans_b) {  // op(B) [k, n] row-major = column-major [n, k]: no transpose left
-      Transpose(o.b, g.n, g.k, r.copy_b);
-      first = r.copy_b.data();
-      ld_first = g.n;
-    }
-    if (g.trans_a) {  // op(A) [m, k] row-major = column-major [k, m]
-      Transpose(o.a, g.k, g.m, r.copy_a);
-      second = r.copy_a.data();
-      ld_second = g.k;
-    }
+  if (std::strcmp(g.product, "fwd") == 0 && kernels::WantsTransposedWeights(mm)) {
+    r.wt.resize(Sz(g.k, g.n));
+    kernels::Transpose(b, g.n, g.k, r.wt.data());  // W [out, in] -> W^T [in, out]
     r.transposed_copy = true;
-    kernel = XsmmDispatch(g, ld_first, ld_second, 0);
-  }
-  if (kernel == nullptr) {
-    r.available = false;
+    const float* wt = r.wt.data();
+    r.call = [=] { kernels::Gemm(mm, false, false, g.m, g.n, g.k, a, g.lda(), wt, g.n, g.beta, c, g.n); };
     return;
   }
-  float* c = r.c.data();
-  r.call = [=] { kernel(first, second, c); };
-}
-
-void SetUpEigen(const Gemm& g, const Operands& o, Runner& r) {
-  r.c.assign(Sz(g.m, g.n), 0.f);
-  using ConstMap = Eigen::Map<const RowMat>;
-  const ConstMap a(o.a.data(), g.trans_a ? g.k : g.m, g.trans_a ? g.m : g.k);  // A as stored
-  const ConstMap b(o.b.data(), g.trans_b ? g.n : g.k, g.trans_b ? g.k : g.n);  // B as stored
-  Eigen::Map<RowMat> c(r.c.data(), g.m, g.n);                                  // C [m, n]
-  if (!g.trans_a && g.trans_b && g.beta == 1.f)
-    r.call = [=]() mutable { c.noalias() += a * b.transpose(); };
-  else if (g.trans_a && !g.trans_b && g.beta == 0.f)
-    r.call = [=]() mutable { c.noalias() = a.transpose() * b; };
-  else if (!g.trans_a && !g.trans_b && g.beta == 0.f)
-    r.call = [=]() mutable { c.noalias() = a * b; };
-  else
-    Die("no Eigen call for this combination of transposes and beta");
+  r.call = [=] { kernels::Gemm(mm, g.trans_a, g.trans_b, g.m, g.n, g.k, a, g.lda(), b, g.ldb(), g.beta, c, g.n); };
 }
 
 // Runs every backend once from C0 and compares with beta C0 + op(A) op(B) summed in double.
@@ -217,7 +187,6 @@ void Check(const Gemm& g, const Operands& o, Runner* runners) {
     }
   for (int b = 0; b < kBackends; ++b) {
     Runner& r = runners[b];
-    if (!r.available) continue;
     std::copy(o.c0.begin(), o.c0.end(), r.c.begin());
     r.call();
     double err = 0;
@@ -227,7 +196,7 @@ void Check(const Gemm& g, const Operands& o, Runner* runners) {
       std::snprintf(s, sizeof s,
                     "rows %d, in %d, out %d, %s (m %d, n %d, k %d): max abs error %.3g > %.0e x max|C| = %.3g", g.rows,
                     g.in, g.out, g.product, g.m, g.n, g.k, err, kTolerance, kTolerance * scale);
-      Die(std::string("MISMATCH: ") + kNames[b] + " on " + s);
+      Die(std::string("MISMATCH: ") + Name(b) + " on " + s);
     }
   }
 }
@@ -252,7 +221,7 @@ long Calibrate(Runner& r, double batch_seconds) {
 void Time(Runner* runners, int n_runners, int rounds, double seconds, double* median) {
   std::vector<int> live;
   for (int b = 0; b < n_runners; ++b)
-    if (runners[b].available) live.push_back(b);
+    live.push_back(b);
   if (live.empty()) return;
   const double batch = seconds / (rounds * static_cast<double>(live.size()));
   std::vector<long> reps(n_runners, 0);
@@ -270,14 +239,14 @@ void Time(Runner* runners, int n_runners, int rounds, double seconds, double* me
   }
 }
 
-// The measured single-thread peak: a 1024^3 sgemm (NoTrans x NoTrans, beta 0) with OpenBLAS and
-// BLIS, interleaved; best GFLOP/s of each over a few rounds.
+// The measured single-thread peak: a 1024^3 sgemm (NoTrans x NoTrans, beta 0) with libxsmm and
+// OpenBLAS, interleaved; best GFLOP/s of each over a few rounds.
 void MeasurePeak(std::mt19937& rng, double* gflops) {
   const Gemm g{0, 0, 0, "square", 1024, 1024, 1024, false, false, 0.f};
   const Operands o = RandomOperands(g, rng);  // A [1024, 1024], B [1024, 1024], C0 unused
   Runner r[2];
-  SetUpOpenBlas(g, o, r[0]);
-  SetUpBlis(g, o, r[1]);
+  SetUp(Matmul::kLibxsmm, g, o, r[0]);
+  SetUp(Matmul::kOpenBlas, g, o, r[1]);
   for (int i = 0; i < 2; ++i) r[i].call();  // warm-up
   gflops[0] = gflops[1] = 0;
   for (int round = 0; round < 4; ++round)
@@ -306,53 +275,19 @@ void MeasurePeak(std::mt19937& rng, double* gflops) {
 INFOBOT_FMA_CEILING(FmaCeiling512, "avx512f", __m512, 16, 16, _mm512_set1_ps, _mm512_fmadd_ps, _mm512_cvtss_f32)
 INFOBOT_FMA_CEILING(FmaCeiling256, "avx2,fma", __m256, 12, 8, _mm256_set1_ps, _mm256_fmadd_ps, _mm256_cvtss_f32)
 
-std::string Realpath(const char* path) {
-  char* p = realpath(path, nullptr);
-  const std::string s = p ? p : path;
-  std::free(p);
-  return s;
-}
-
-// The shared library that defines the function at fn (the executable itself if it defines it).
-std::string LibraryOf(void* fn) {
-  Dl_info info;
-  return dladdr(fn, &info) != 0 && info.dli_fname != nullptr ? Realpath(info.dli_fname) : "(none found)";
-}
-
-// One thread in every library, the check that cblas_sgemm and bli_sgemm come from two different
-// libraries, and the header's lines on the libraries. Debian's BLIS exports the whole BLAS and CBLAS
-// interface too (cblas_sgemm, sgemm_ ...): each name binds to the first library in the link order
-// (bench/CMakeLists.txt puts libblas.so.3 first), and BLIS's own cblas_sgemm, calling sgemm_
-// through its PLT, would then run OpenBLAS's code. Hence BLIS through its native bli_sgemm.
+// One thread in every library (OpenBLAS's setter found at run time, as agents/threads.cpp does;
+// gemm.h sets BLIS to one thread as it loads it), and the header's line on each backend.
 void SetUpLibraries(const std::string& openblas_core) {
-  const std::string blas = LibraryOf(reinterpret_cast<void*>(&cblas_sgemm));
-  const std::string blis = LibraryOf(reinterpret_cast<void*>(&bli_sgemm));
-  const std::string self = Realpath("/proc/self/exe");
-  if (blas == blis || blas == self || blis == self)
-    Die("cblas_sgemm (" + blas + ") and bli_sgemm (" + blis + ") must come from two different shared libraries");
-  void* h = dlopen(blas.c_str(), RTLD_NOW | RTLD_NOLOAD);  // searches libblas.so.3 and its dependencies
-  if (h == nullptr) Die("dlopen(" + blas + ") failed");
-  if (dlsym(h, "bli_sgemm") != nullptr) Die("libblas.so.3 is BLIS (" + blas + "), not OpenBLAS");
-  auto set_threads = reinterpret_cast<void (*)(int)>(dlsym(h, "openblas_set_num_threads"));
-  auto get_threads = reinterpret_cast<int (*)()>(dlsym(h, "openblas_get_num_threads"));
-  auto config = reinterpret_cast<char* (*)()>(dlsym(h, "openblas_get_config"));
-  auto core = reinterpret_cast<char* (*)()>(dlsym(h, "openblas_get_corename"));
-  if (!set_threads || !get_threads || !config || !core)
-    Die("libblas.so.3 (" + blas + ") is not OpenBLAS; install libopenblas0-pthread (scripts/setup)");
+  auto set_threads = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  auto get_threads = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+  auto core = reinterpret_cast<char* (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_corename"));
+  if (!set_threads || !get_threads || !core)
+    Die("libblas.so.3 is not OpenBLAS; install libopenblas0-pthread (scripts/setup)");
   if (!openblas_core.empty() && strcasecmp(openblas_core.c_str(), core()) != 0)
     Die("OpenBLAS runs core " + std::string(core()) + ", not the " + openblas_core + " asked for");
   set_threads(1);
-  bli_thread_set_num_threads(1);
-  Eigen::setNbThreads(1);
-  if (get_threads() != 1 || bli_thread_get_num_threads() != 1 || Eigen::nbThreads() != 1)
-    Die("could not set every library to one thread");
-  libxsmm_init();
-  std::printf("OpenBLAS: %s, core %s, 1 thread: %s\n", config(), core(), blas.c_str());
-  std::printf("BLIS:     BLIS %s, arch %s, 1 thread: %s\n", bli_info_get_version_str(),
-              bli_arch_string(bli_arch_query_id()), blis.c_str());
-  std::printf("libxsmm:  libxsmm %s, JIT target %s (static library)\n", LIBXSMM_VERSION, libxsmm_get_target_arch());
-  std::printf("Eigen:    Eigen %d.%d.%d, SIMD %s (the project's compile flags), 1 thread\n", EIGEN_WORLD_VERSION,
-              EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, Eigen::SimdInstructionSetsInUse());
+  if (get_threads() != 1) Die("could not set OpenBLAS to one thread");
+  for (int b = 0; b < kBackends; ++b) std::printf("  %s\n", kernels::MatmulDescription(static_cast<Matmul>(b)).c_str());
 }
 
 std::string CpuModel() {
@@ -378,16 +313,13 @@ struct Result {
 Result RunCase(const Gemm& g, std::mt19937& rng, double seconds) {
   const Operands o = RandomOperands(g, rng);
   Runner runners[kBackends];
-  SetUpOpenBlas(g, o, runners[kOpenBlas]);
-  SetUpBlis(g, o, runners[kBlis]);
-  SetUpXsmm(g, o, runners[kXsmm]);
-  SetUpEigen(g, o, runners[kEigen]);
+  for (int b = 0; b < kBackends; ++b) SetUp(static_cast<Matmul>(b), g, o, runners[b]);
   Check(g, o, runners);
   double median[kBackends] = {0, 0, 0, 0};
   Time(runners, kBackends, kRounds, seconds, median);
   Result res{g, {}, {}};
   for (int b = 0; b < kBackends; ++b) {
-    res.gflops[b] = runners[b].available ? g.flops() / median[b] / 1e9 : 0;
+    res.gflops[b] = g.flops() / median[b] / 1e9;
     res.transposed_copy[b] = runners[b].transposed_copy;
   }
   return res;
@@ -406,8 +338,8 @@ int Winner(const Result& r, double* lead) {
 
 void PrintTable(const std::vector<Result>& results, double peak) {
   std::printf(
-      "\n rows   in  out prod    m    n    k |   GFLOP/s: OpenBLAS   BLIS libxsmm  Eigen |"
-      " %% of peak: OpenBLAS   BLIS libxsmm  Eigen | winner (lead over 2nd)\n");
+      "\n rows   in  out prod    m    n    k |   GFLOP/s:  libxsmm openblas   blis  eigen |"
+      " %% of peak:  libxsmm openblas   blis  eigen | winner (lead over 2nd)\n");
   bool any_copy = false;
   for (const Result& r : results) {
     const Gemm& g = r.g;
@@ -423,12 +355,12 @@ void PrintTable(const std::vector<Result>& results, double peak) {
     for (int b = 0; b < kBackends; ++b) std::printf(" %5.1f%% ", 100 * r.gflops[b] / peak);
     double lead = 0;
     const int w = Winner(r, &lead);
-    std::printf("| %s (+%.0f%%)\n", kNames[w], 100 * lead);
+    std::printf("| %s (+%.0f%%)\n", Name(w), 100 * lead);
   }
   if (any_copy)
     std::printf(
-        "* timed on a pre-transposed copy of the transposed operand (made outside the timed loop): "
-        "libxsmm 1.17 JITs no kernel for that transpose\n");
+        "* timed on W^T stored (made outside the timed loop, as Workspace::Begin makes it once per rollout): "
+        "libxsmm 1.17 JITs no kernel for x W^T\n");
 }
 
 // Geometric mean of GFLOP/s and wins per backend, per product and over all cases.
@@ -445,7 +377,7 @@ void PrintSummary(const std::vector<Result>& results) {
       for (int b = 0; b < kBackends; ++b) log_sum[b] += std::log(std::max(r.gflops[b], 1e-9));
     }
     std::printf("  %-4s (%2d cases):", product, cases);
-    for (int b = 0; b < kBackends; ++b) std::printf("  %s %.2f (%d)", kNames[b], std::exp(log_sum[b] / cases), wins[b]);
+    for (int b = 0; b < kBackends; ++b) std::printf("  %s %.2f (%d)", Name(b), std::exp(log_sum[b] / cases), wins[b]);
     std::printf("\n");
   }
 }
@@ -458,7 +390,7 @@ void WriteCsv(const std::string& path, const std::vector<Result>& results, doubl
   for (const Result& r : results)
     for (int b = 0; b < kBackends; ++b)
       std::fprintf(f, "%d,%d,%d,%s,%d,%d,%d,%s,%.4f,%.5f,%.5f,%s\n", r.g.rows, r.g.in, r.g.out, r.g.product, r.g.m,
-                   r.g.n, r.g.k, kNames[b], r.gflops[b], r.gflops[b] / peak, fma > 0 ? r.gflops[b] / fma : 0.0,
+                   r.g.n, r.g.k, Name(b), r.gflops[b], r.gflops[b] / peak, fma > 0 ? r.gflops[b] / fma : 0.0,
                    r.transposed_copy[b] ? "yes" : "no");
   if (std::fclose(f) != 0) Die("cannot write " + path);
 }
@@ -532,27 +464,18 @@ int main(int argc, char** argv) {
   std::printf("environment: restarted without %s%s%s\n",
               removed == "none" ? "any library variable (none set)" : removed.c_str(),
               opt.openblas_core.empty() ? "" : ", with OPENBLAS_CORETYPE=", opt.openblas_core.c_str());
-  if (bli_arch_query_id() == BLIS_ARCH_GENERIC)
-    std::printf("note: BLIS runs its generic (unoptimised C) kernels: BLIS %s does not know this CPU\n",
-                bli_info_get_version_str());
   std::mt19937 rng(20240601);
   double peak_before[2], peak_after[2];
   MeasurePeak(rng, peak_before);
   const double fma512 = __builtin_cpu_supports("avx512f") ? FmaCeiling512() : 0;
   const double fma256 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") ? FmaCeiling256() : 0;
   std::vector<Result> results;
-  const int rows_list[] = {16, 80, 320, 512};
-  const int shapes[][2] = {{20, 128}, {128, 128}, {128, 64}, {400, 256}, {256, 256}, {64, 5}, {128, 1}};
-  for (int rows : rows_list) {
-    std::fprintf(stderr, "infobot_bench_gemm: rows %d\n", rows);
-    for (const auto& s : shapes)
-      for (const Gemm& g : LayerProducts(rows, s[0], s[1])) results.push_back(RunCase(g, rng, opt.seconds));
-  }
+  for (const Gemm& g : PresetProducts()) results.push_back(RunCase(g, rng, opt.seconds));
   MeasurePeak(rng, peak_after);
   const double peak = std::max({peak_before[0], peak_before[1], peak_after[0], peak_after[1]});
   std::printf(
-      "peak (1024^3 sgemm, best of 4): before the cases OpenBLAS %.2f, BLIS %.2f; after OpenBLAS %.2f, "
-      "BLIS %.2f GFLOP/s; %% of peak below is of %.2f\n",
+      "peak (1024^3 sgemm, best of 4): before the cases libxsmm %.2f, OpenBLAS %.2f; after libxsmm %.2f, "
+      "OpenBLAS %.2f GFLOP/s; %% of peak below is of %.2f\n",
       peak_before[0], peak_before[1], peak_after[0], peak_after[1], peak);
   std::printf(
       "FMA ceiling (register-only FMA loop, 0 where the CPU lacks the instructions): AVX-512 %.2f, "

@@ -2,10 +2,13 @@
 // 3x128, bottleneck z 16), 16 envs, 5-step rollouts, one LibTorch/OpenBLAS thread.
 // Prints env-steps/s, updates/s and the split of an update into environment, forward (rollout
 // inference, returns, loss) and backward + optimiser.
-//   build/infobot_bench_train [--no-fast] [scenario] [updates] [scenario params as JSON]
+//   build/infobot_bench_train [--no-fast] [--matmul NAME] [scenario] [updates] [scenario params as JSON]
 // --no-fast: A2C's autograd backend (rollouts through forward(), the update through autograd)
-// instead of its kernel backend (agents/kernels/, agents/a2c_kernels.cpp).
-// The BLAS core OpenBLAS picked is printed: OPENBLAS_CORETYPE (an OpenBLAS setting) overrides it.
+// instead of its kernel backend (agents/kernels/, agents/a2c_kernels.cpp). --matmul: the kernels'
+// matrix-product backend (agent.matmul: libxsmm, openblas, blis, eigen; default libxsmm).
+// Printed besides: the backend as it runs (kernels::MatmulDescription), the BLAS core OpenBLAS
+// picked for LibTorch's own operators (OPENBLAS_CORETYPE, an OpenBLAS setting, overrides it) and
+// the network's dense layers (in x out), the shapes bench/gemm_bench.cpp times.
 #include <dlfcn.h>
 
 #include <chrono>
@@ -21,8 +24,24 @@ using namespace infobot;
 int main(int argc, char** argv) {
   agents::PinThreads();
   bool kernels = true;
-  if (argc > 1 && std::string(argv[1]) == "--no-fast") {
-    kernels = false;
+  agents::kernels::Matmul matmul = agents::kernels::kDefaultMatmul;
+  while (argc > 1 && std::string(argv[1]).rfind("--", 0) == 0) {
+    const std::string flag = argv[1];
+    if (flag == "--no-fast") {
+      kernels = false;
+    } else if (flag == "--matmul" && argc > 2) {
+      try {
+        matmul = agents::kernels::ParseMatmul(argv[2]);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "infobot_bench_train: --matmul: %s\n", e.what());
+        return 2;
+      }
+      --argc;
+      ++argv;
+    } else {
+      std::fprintf(stderr, "usage: infobot_bench_train [--no-fast] [--matmul NAME] [scenario] [updates] [params]\n");
+      return 2;
+    }
     --argc;
     ++argv;
   }
@@ -32,7 +51,7 @@ int main(int argc, char** argv) {
     auto s = scenarios::MakeScenario(name, argc > 3 ? Json::parse(argv[3]) : Json());
     scenarios::VectorEnv env(s, 16, 0);
     torch::manual_seed(0);
-    agents::Policy policy(agents::EnvTensors(env).shape(), agents::NetworkOptions{}, kernels);
+    agents::Policy policy(agents::EnvTensors(env).shape(), agents::NetworkOptions{}, kernels, matmul);
     agents::A2COptions o;
     agents::A2C a2c(env, policy, o);
     for (int u = 0; u < 50; ++u) a2c.Update();  // warm-up
@@ -51,7 +70,24 @@ int main(int argc, char** argv) {
                 updates, total);
     using CoreName = const char* (*)();
     auto core = reinterpret_cast<CoreName>(dlsym(RTLD_DEFAULT, "openblas_get_corename"));
-    std::printf("  path %s, BLAS %s\n", a2c.UsesKernels() ? "kernels" : "autograd", core ? core() : "(not OpenBLAS)");
+    std::printf("  path %s, LibTorch's BLAS core %s\n", a2c.UsesKernels() ? "kernels" : "autograd",
+                core ? core() : "(not OpenBLAS)");
+    if (a2c.UsesKernels()) std::printf("  matmul %s\n", agents::kernels::MatmulDescription(matmul).c_str());
+    agents::kernels::Net net;
+    if (policy->KernelLayout(&net, /*grads=*/false)) {
+      std::printf("  layers (in x out):");
+      auto print = [](const char* name, const agents::kernels::Stack& st) {
+        std::printf(" %s", name);
+        for (const auto& L : st) std::printf(" %dx%d", L.in, L.out);
+      };
+      print("encoder", net.encoder);
+      print("prior", net.prior);
+      print("actor", net.actor);
+      if (net.logits.out > 0) std::printf(" logits %dx%d", net.logits.in, net.logits.out);
+      if (net.mean.out > 0) std::printf(" mean %dx%d", net.mean.in, net.mean.out);
+      print("critic", net.critic);
+      std::printf("; rows: %d per step, %d per update\n", env.num_envs() * net.agents, 5 * env.num_envs() * net.agents);
+    }
     std::printf("  %.0f env-steps/s, %.1f updates/s\n", steps / total, updates / total);
     std::printf("  split: env %.1f%%, forward %.1f%%, backward+optimiser %.1f%%, other %.1f%%\n", 100 * env_s / total,
                 100 * fwd_s / total, 100 * bwd_s / total, 100 * (total - env_s - fwd_s - bwd_s) / total);

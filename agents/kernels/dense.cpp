@@ -5,11 +5,6 @@
 #include <cmath>
 #include <cstdint>
 
-// The CBLAS entry point of the system BLAS (libblas.so.3: OpenBLAS when libopenblas0-pthread is
-// installed, as scripts/setup does); declared here because Debian ships no cblas.h with it.
-extern "C" void cblas_sgemm(int order, int trans_a, int trans_b, int m, int n, int k, float alpha, const float* a,
-                            int lda, const float* b, int ldb, float beta, float* c, int ldc);
-
 // The element-wise loops below are written for the compiler to vectorise (this file is compiled
 // with -fno-trapping-math) and cloned for AVX-512, AVX2 and the baseline, picked at load time.
 #define INFOBOT_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
@@ -17,8 +12,6 @@ extern "C" void cblas_sgemm(int order, int trans_a, int trans_b, int m, int n, i
 namespace infobot::agents::kernels {
 
 namespace {
-
-constexpr int kRowMajor = 101, kNoTrans = 111, kTrans = 112;
 
 size_t Sz(int rows, int cols) { return static_cast<size_t>(rows) * static_cast<size_t>(cols); }
 
@@ -51,6 +44,31 @@ INFOBOT_VECTOR_CLONES void TanhInPlace(float* x, size_t n) {
   }
 }
 
+// exp(x) = 2^k e^f with k = round(x / ln 2) and f = x - k ln 2 in two parts (Cody and Waite:
+// ln 2 = 0.693359375 - 2.12194440e-4, the first exact in few bits, so f keeps its precision for
+// large |x|), |f| <= ln(2) / 2, e^f by its Taylor series to degree 6 (truncation below 1.3e-7), 2^k
+// by building the float's exponent. x is clamped to [-87.3, 88.3] so that 2^k stays a normal
+// float; below -87.3 the result is 0 (std::exp gives a subnormal there or 0).
+INFOBOT_VECTOR_CLONES void ExpInPlace(float* x, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    const float xi = x[i];
+    const bool nan = !(xi == xi);
+    const float xc = std::min(std::max(nan ? 0.f : xi, -87.3f), 88.3f);
+    const int32_t k = static_cast<int32_t>(xc * 1.4426950408889634f + 128.5f) - 128;  // nearest (> -128)
+    const float kf = static_cast<float>(k);
+    const float f = (xc - kf * 0.693359375f) + kf * 2.12194440e-4f;
+    float p = 1.f / 720.f;
+    p = p * f + 1.f / 120.f;
+    p = p * f + 1.f / 24.f;
+    p = p * f + 1.f / 6.f;
+    p = p * f + 0.5f;
+    p = p * f + 1.f;
+    p = p * f + 1.f;
+    const float two_k = __builtin_bit_cast(float, (k + 127) << 23);
+    x[i] = nan ? xi : (xi < -87.3f ? 0.f : p * two_k);
+  }
+}
+
 // dy *= 1 - y^2 (tanh's derivative from its output).
 INFOBOT_VECTOR_CLONES void TanhBackward(float* __restrict dy, const float* __restrict y, size_t n) {
   for (size_t i = 0; i < n; ++i) dy[i] *= 1.f - y[i] * y[i];
@@ -63,26 +81,29 @@ INFOBOT_VECTOR_CLONES void ColumnSums(const float* __restrict d, int n, int m, f
     for (int j = 0; j < m; ++j) gb[j] += d[static_cast<size_t>(r) * m + j];
 }
 
-void Linear(const float* x, int n, int in, int ldx, const float* w, const float* b, int out, float* y, int ldy) {
+void Linear(Matmul mm, const Layer& L, const float* x, int n, int ldx, float* y, int ldy) {
   for (int r = 0; r < n; ++r)
-    for (int j = 0; j < out; ++j) y[static_cast<size_t>(r) * ldy + j] = b ? b[j] : 0.f;
-  cblas_sgemm(kRowMajor, kNoTrans, kTrans, n, out, in, 1.f, x, ldx, w, in, 1.f, y, ldy);
+    for (int j = 0; j < L.out; ++j) y[static_cast<size_t>(r) * ldy + j] = L.b ? L.b[j] : 0.f;
+  if (L.wt != nullptr)  // y += x [n, in] . wt [in, out]
+    Gemm(mm, false, false, n, L.out, L.in, x, ldx, L.wt, L.out, 1.f, y, ldy);
+  else  // y += x [n, in] . w [out, in]^T
+    Gemm(mm, false, true, n, L.out, L.in, x, ldx, L.w, L.in, 1.f, y, ldy);
 }
 
-void ForwardStack(const Stack& s, const float* x, int ldx, int row0, int n, std::vector<std::vector<float>>& acts) {
+void ForwardStack(Matmul mm, const Stack& s, const float* x, int ldx, int row0, int n, std::vector<std::vector<float>>& acts) {
   const float* cur = x + Sz(row0, ldx);
   int ld = ldx;
   for (size_t l = 0; l < s.size(); ++l) {
     const Layer& L = s[l];
     float* y = acts[l].data() + Sz(row0, L.out);
-    Linear(cur, n, L.in, ld, L.w, L.b, L.out, y, L.out);
+    Linear(mm, L, cur, n, ld, y, L.out);
     if (L.tanh) TanhInPlace(y, Sz(n, L.out));
     cur = y;
     ld = L.out;
   }
 }
 
-void BackwardStack(const Stack& s, const float* x, int ldx, const std::vector<std::vector<float>>& acts, int n,
+void BackwardStack(Matmul mm, const Stack& s, const float* x, int ldx, const std::vector<std::vector<float>>& acts, int n,
                    std::vector<float>& dy, std::vector<float>& tmp, float* dx) {
   for (int l = static_cast<int>(s.size()) - 1; l >= 0; --l) {
     const Layer& L = s[l];
@@ -90,12 +111,12 @@ void BackwardStack(const Stack& s, const float* x, int ldx, const std::vector<st
     const float* xin = l > 0 ? acts[l - 1].data() : x;
     const int ld = l > 0 ? s[l - 1].out : ldx;
     // gw [out, in] = dy^T [out, n] * xin [n, in]
-    cblas_sgemm(kRowMajor, kTrans, kNoTrans, L.out, L.in, n, 1.f, dy.data(), L.out, xin, ld, 0.f, L.gw, L.in);
+    Gemm(mm, true, false, L.out, L.in, n, dy.data(), L.out, xin, ld, 0.f, L.gw, L.in);
     ColumnSums(dy.data(), n, L.out, L.gb);
     if (l == 0 && dx == nullptr) break;
     float* dst = l > 0 ? (tmp.resize(Sz(n, L.in)), tmp.data()) : dx;
     // dx [n, in] = dy [n, out] * W [out, in]
-    cblas_sgemm(kRowMajor, kNoTrans, kNoTrans, n, L.in, L.out, 1.f, dy.data(), L.out, L.w, L.in, 0.f, dst, L.in);
+    Gemm(mm, false, false, n, L.in, L.out, dy.data(), L.out, L.w, L.in, 0.f, dst, L.in);
     if (l > 0) dy.swap(tmp);
   }
 }

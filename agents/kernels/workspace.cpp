@@ -7,14 +7,9 @@
 #include <cstring>
 
 
-extern "C" void cblas_sgemm(int order, int trans_a, int trans_b, int m, int n, int k, float alpha, const float* a,
-                            int lda, const float* b, int ldb, float beta, float* c, int ldc);
-
 namespace infobot::agents::kernels {
 
 namespace {
-
-constexpr int kRowMajor = 101, kNoTrans = 111, kTrans = 112;
 
 size_t Sz(int rows, int cols) { return static_cast<size_t>(rows) * static_cast<size_t>(cols); }
 
@@ -39,7 +34,21 @@ void CriticRows(const Net& net, const float* hg, int n, float* out) {
 
 }  // namespace
 
-void Workspace::Begin(const Net& net, int steps, int rows) {
+void Workspace::Begin(Net& net, int steps, int rows) {
+  if (WantsTransposedWeights(net.matmul)) {
+    size_t i = 0;
+    auto keep = [&](Layer& L) {
+      if (L.out == 0) return;
+      if (wt_.size() <= i) wt_.emplace_back();
+      wt_[i].resize(Sz(L.in, L.out));
+      Transpose(L.w, L.out, L.in, wt_[i].data());
+      L.wt = wt_[i++].data();
+    };
+    for (Stack* s : {&net.encoder, &net.prior, &net.actor, &net.critic})
+      for (Layer& L : *s) keep(L);
+    keep(net.logits);
+    keep(net.mean);
+  }
   T_ = steps;
   N_ = rows;
   R_ = steps * rows;
@@ -52,6 +61,8 @@ void Workspace::Begin(const Net& net, int steps, int rows) {
   if (net.Z > 0) {
     hz_.resize(Sz(R_, net.D + net.Z));
     eps_.resize(Sz(R_, net.Z));
+    sd_.resize(Sz(R_, net.Z));
+    iq_.resize(net.prior.empty() ? 0 : Sz(R_, net.Z));
     SizeActivations(net.encoder, R_, enc_);
     SizeActivations(net.prior, R_, prior_);
   }
@@ -81,11 +92,11 @@ void Workspace::Forward(const Net& net, int t, const float* obs, const float* go
   int actor_ld = W;
   float* klp = kl_.data() + row0;
   if (Z > 0) {
-    ForwardStack(net.encoder, hg_.data(), W, row0, N, enc_);
+    ForwardStack(net.matmul, net.encoder, hg_.data(), W, row0, N, enc_);
     const float* st = enc_.back().data() + Sz(row0, 2 * Z);
     const float* qs = nullptr;
     if (!net.prior.empty()) {
-      ForwardStack(net.prior, hg_.data(), W, row0, N, prior_);  // h = the first D columns of [h, g]
+      ForwardStack(net.matmul, net.prior, hg_.data(), W, row0, N, prior_);  // h = the first D columns of [h, g]
       qs = prior_.back().data() + Sz(row0, 2 * Z);
     }
     float* e_keep = eps_.data() + Sz(row0, Z);
@@ -93,17 +104,34 @@ void Workspace::Forward(const Net& net, int t, const float* obs, const float* go
       std::memcpy(e_keep, eps, sizeof(float) * Sz(N, Z));
     else
       std::fill(e_keep, e_keep + Sz(N, Z), 0.f);
+    // The exponentials in two vector passes (ExpInPlace): sd = e^(lv / 2), and iq = e^(-lq) for the
+    // learned prior. Then e^lv = sd^2 and e^(lv - lq) = sd^2 iq, and the terms are GaussianKlTerm's
+    // and StandardKlTerm's. Backward reuses sd and iq.
     const float lo = net.min_logvar, hi = net.max_logvar;
+    float* sd = sd_.data() + Sz(row0, Z);
+    float* iq = qs ? iq_.data() + Sz(row0, Z) : nullptr;
+    for (int r = 0; r < N; ++r)
+      for (int k = 0; k < Z; ++k) {
+        sd[Sz(r, Z) + k] = 0.5f * std::clamp(st[Sz(r, 2 * Z) + Z + k], lo, hi);
+        if (iq) iq[Sz(r, Z) + k] = -std::clamp(qs[Sz(r, 2 * Z) + Z + k], lo, hi);
+      }
+    ExpInPlace(sd, Sz(N, Z));
+    if (iq) ExpInPlace(iq, Sz(N, Z));
     for (int r = 0; r < N; ++r) {
       float* row = hz_.data() + Sz(row0 + r, D + Z);
       std::memcpy(row, obs + Sz(r, D), sizeof(float) * D);
       const float* s = st + Sz(r, 2 * Z);
       float sum = 0.f;
       for (int k = 0; k < Z; ++k) {
-        const float mu = s[k], lv = std::clamp(s[Z + k], lo, hi);
-        row[D + k] = eps ? mu + std::exp(0.5f * lv) * eps[r * Z + k] : mu;
-        const float* q = qs ? qs + Sz(r, 2 * Z) : nullptr;
-        sum += q ? GaussianKlTerm(mu, lv, q[k], std::clamp(q[Z + k], lo, hi)) : StandardKlTerm(mu, lv);
+        const float mu = s[k], lv = std::clamp(s[Z + k], lo, hi), v = sd[Sz(r, Z) + k] * sd[Sz(r, Z) + k];
+        row[D + k] = eps ? mu + sd[Sz(r, Z) + k] * eps[r * Z + k] : mu;
+        if (iq) {
+          const float mq = qs[Sz(r, 2 * Z) + k], lq = std::clamp(qs[Sz(r, 2 * Z) + Z + k], lo, hi);
+          const float diff = mu - mq, inv_q = iq[Sz(r, Z) + k];
+          sum += 0.5f * (v * inv_q + diff * diff * inv_q - 1.f - (lv - lq));
+        } else {
+          sum += 0.5f * (v + mu * mu - 1.f - lv);
+        }
       }
       klp[r] = sum;
     }
@@ -112,11 +140,11 @@ void Workspace::Forward(const Net& net, int t, const float* obs, const float* go
   } else {
     std::fill(klp, klp + N, 0.f);
   }
-  ForwardStack(net.actor, actor_x, actor_ld, row0, N, actor_);
+  ForwardStack(net.matmul, net.actor, actor_x, actor_ld, row0, N, actor_);
   const float* a = actor_.back().data() + Sz(row0, net.actor.back().out);
   const int aw = net.actor.back().out;
-  if (L_ > 0) Linear(a, N, aw, aw, net.logits.w, net.logits.b, L_, logp_.data() + Sz(row0, L_), L_);
-  if (B_ > 0) Linear(a, N, aw, aw, net.mean.w, net.mean.b, B_, mean_.data() + Sz(row0, B_), B_);
+  if (L_ > 0) Linear(net.matmul, net.logits, a, N, aw, logp_.data() + Sz(row0, L_), L_);
+  if (B_ > 0) Linear(net.matmul, net.mean, a, N, aw, mean_.data() + Sz(row0, B_), B_);
 }
 
 bool Workspace::Sample(const Net& net, int t, const float* uniforms, const float* gauss, int32_t* discrete,
@@ -132,8 +160,21 @@ bool Workspace::Sample(const Net& net, int t, const float* uniforms, const float
         float* pr = prob_.data() + Sz(row0 + r, L_) + off;
         float mx = row[off];
         for (int j = 1; j < n; ++j) mx = std::max(mx, row[off + j]);
+        for (int j = 0; j < n; ++j) pr[j] = row[off + j] - mx;
+        off += n;
+      }
+    }
+    ExpInPlace(prob_.data() + Sz(row0, L_), Sz(N, L_));  // p = e^(logit - max), one vector pass
+    for (int r = 0; r < N; ++r) {
+      float* row = lp + Sz(r, L_);
+      int off = 0;
+      for (int k = 0; k < K_; ++k) {
+        const int n = net.nvec[k];
+        float* pr = prob_.data() + Sz(row0 + r, L_) + off;
+        float mx = row[off];
+        for (int j = 1; j < n; ++j) mx = std::max(mx, row[off + j]);
         float total = 0.f;
-        for (int j = 0; j < n; ++j) total += (pr[j] = std::exp(row[off + j] - mx));
+        for (int j = 0; j < n; ++j) total += pr[j];
         const float lse = mx + std::log(total);
         if (!std::isfinite(lse)) return false;
         for (int j = 0; j < n; ++j) {
@@ -161,7 +202,7 @@ bool Workspace::Sample(const Net& net, int t, const float* uniforms, const float
     const float* m = mean_.data() + Sz(row0, B_);
     for (int r = 0; r < N; ++r)
       for (int k = 0; k < B_; ++k) {
-        const float c = m[r * B_ + k] + std::exp(net.log_std[k]) * gauss[r * B_ + k];
+        const float c = m[r * B_ + k] + std::exp(net.log_std[k]) * gauss[r * B_ + k];  // B_ is small
         if (!std::isfinite(c)) return false;
         continuous[r * B_ + k] = c;
         cont_[Sz(row0 + r, B_) + k] = c;
@@ -195,7 +236,7 @@ const float* Workspace::Values(const Net& net, const float* next_obs, const floa
   if (next > 0) CriticRows(net, dx_.data(), N_, critic_x_.data() + Sz(R_, CI));
   if (extra_ > 0) CriticRows(net, extra_hg_.data(), extra_, critic_x_.data() + Sz(R_ + next, CI));
   SizeActivations(net.critic, rows, critic_);
-  ForwardStack(net.critic, critic_x_.data(), CI, 0, rows, critic_);
+  ForwardStack(net.matmul, net.critic, critic_x_.data(), CI, 0, rows, critic_);
   return critic_.back().data();
 }
 
@@ -218,7 +259,7 @@ Losses Workspace::Backward(const Net& net, const float* returns, const Coefficie
     value_sum += static_cast<double>(adv[i]) * adv[i];
     dy_[i] = -2.f * cv * adv[i] * inv;
   }
-  BackwardStack(net.critic, critic_x_.data(), net.critic_in(), critic_, R, dy_, dx_, nullptr);
+  BackwardStack(net.matmul, net.critic, critic_x_.data(), net.critic_in(), critic_, R, dy_, dx_, nullptr);
 
   // Heads: the policy-gradient and entropy terms on the logits and the Gaussian mean / log-std.
   double logp_sum = 0, entropy_sum = 0;
@@ -246,9 +287,9 @@ Losses Workspace::Backward(const Net& net, const float* returns, const Coefficie
         off += n;
       }
     }
-    cblas_sgemm(kRowMajor, kTrans, kNoTrans, L_, aw, R, 1.f, dhead_.data(), L_, a, aw, 0.f, net.logits.gw, aw);
+    Gemm(net.matmul, true, false, L_, aw, R, dhead_.data(), L_, a, aw, 0.f, net.logits.gw, aw);
     ColumnSums(dhead_.data(), R, L_, net.logits.gb);
-    cblas_sgemm(kRowMajor, kNoTrans, kNoTrans, R, aw, L_, 1.f, dhead_.data(), L_, net.logits.w, aw, 0.f, dy_.data(), aw);
+    Gemm(net.matmul, false, false, R, aw, L_, dhead_.data(), L_, net.logits.w, aw, 0.f, dy_.data(), aw);
   }
   if (B_ > 0) {
     const double half_log_2pi = 0.5 * std::log(2.0 * M_PI);
@@ -266,20 +307,20 @@ Losses Workspace::Backward(const Net& net, const float* returns, const Coefficie
       }
     }
     for (int k = 0; k < B_; ++k) net.g_log_std[k] = static_cast<float>(g_log_std[k] - ce);
-    cblas_sgemm(kRowMajor, kTrans, kNoTrans, B_, aw, R, 1.f, dmean_.data(), B_, a, aw, 0.f, net.mean.gw, aw);
+    Gemm(net.matmul, true, false, B_, aw, R, dmean_.data(), B_, a, aw, 0.f, net.mean.gw, aw);
     ColumnSums(dmean_.data(), R, B_, net.mean.gb);
-    cblas_sgemm(kRowMajor, kNoTrans, kNoTrans, R, aw, B_, 1.f, dmean_.data(), B_, net.mean.w, aw, 1.f, dy_.data(), aw);
+    Gemm(net.matmul, false, false, R, aw, B_, dmean_.data(), B_, net.mean.w, aw, 1.f, dy_.data(), aw);
   }
 
   // Actor stack; with a bottleneck, on to z and through the reparameterisation into the encoder.
   double kl_sum = 0;
   for (int i = 0; i < R; ++i) kl_sum += kl_[i];
   if (Z == 0) {
-    BackwardStack(net.actor, hg_.data(), W, actor_, R, dy_, dx_, nullptr);
+    BackwardStack(net.matmul, net.actor, hg_.data(), W, actor_, R, dy_, dx_, nullptr);
   } else {
     std::vector<float>& dxin = dxin_;
     dxin.resize(Sz(R, D + Z));
-    BackwardStack(net.actor, hz_.data(), D + Z, actor_, R, dy_, dx_, dxin.data());
+    BackwardStack(net.matmul, net.actor, hz_.data(), D + Z, actor_, R, dy_, dx_, dxin.data());
     const float lo = net.min_logvar, hi = net.max_logvar, b = beta * inv;
     const float* st = enc_.back().data();
     const float* qs = net.prior.empty() ? nullptr : prior_.back().data();
@@ -288,12 +329,13 @@ Losses Workspace::Backward(const Net& net, const float* returns, const Coefficie
     dq.resize(qs ? Sz(R, 2 * Z) : 0);
     for (int r = 0; r < R; ++r) {
       for (int k = 0; k < Z; ++k) {
-        const float mu = st[Sz(r, 2 * Z) + k], raw = st[Sz(r, 2 * Z) + Z + k], lv = std::clamp(raw, lo, hi);
+        const float mu = st[Sz(r, 2 * Z) + k], raw = st[Sz(r, 2 * Z) + Z + k];
         const float e = eps_[Sz(r, Z) + k], dz = dxin[Sz(r, D + Z) + D + k];
-        float dmu = dz, dlv = dz * 0.5f * std::exp(0.5f * lv) * e;
+        const float sd = sd_[Sz(r, Z) + k], v = sd * sd;  // e^(lv / 2) and e^lv, from Forward
+        float dmu = dz, dlv = dz * 0.5f * sd * e;
         if (qs) {
-          const float mq = qs[Sz(r, 2 * Z) + k], raw_q = qs[Sz(r, 2 * Z) + Z + k], lq = std::clamp(raw_q, lo, hi);
-          const float diff = mu - mq, iv = std::exp(-lq), ratio = std::exp(lv - lq);
+          const float mq = qs[Sz(r, 2 * Z) + k], raw_q = qs[Sz(r, 2 * Z) + Z + k];
+          const float diff = mu - mq, iv = iq_[Sz(r, Z) + k], ratio = v * iv;  // e^-lq, e^(lv - lq)
           dmu += b * diff * iv;
           dlv += b * 0.5f * (ratio - 1.f);
           dq[Sz(r, 2 * Z) + k] = -b * diff * iv;
@@ -301,14 +343,14 @@ Losses Workspace::Backward(const Net& net, const float* returns, const Coefficie
           dq[Sz(r, 2 * Z) + Z + k] = (raw_q >= lo && raw_q <= hi) ? dlq : 0.f;
         } else {
           dmu += b * mu;
-          dlv += b * 0.5f * (std::exp(lv) - 1.f);
+          dlv += b * 0.5f * (v - 1.f);
         }
         dst[Sz(r, 2 * Z) + k] = dmu;
         dst[Sz(r, 2 * Z) + Z + k] = (raw >= lo && raw <= hi) ? dlv : 0.f;
       }
     }
-    BackwardStack(net.encoder, hg_.data(), W, enc_, R, dst, dx_, nullptr);
-    if (qs) BackwardStack(net.prior, hg_.data(), W, prior_, R, dq, dx_, nullptr);
+    BackwardStack(net.matmul, net.encoder, hg_.data(), W, enc_, R, dst, dx_, nullptr);
+    if (qs) BackwardStack(net.matmul, net.prior, hg_.data(), W, prior_, R, dq, dx_, nullptr);
   }
 
   out.policy = -logp_sum / R;

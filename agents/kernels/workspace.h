@@ -36,6 +36,7 @@ struct Net {
   Stack critic;      // critic input -> V (the last layer is the linear value layer, out 1)
   int agents = 1;    // agents per instance (rows are instance-major)
   bool central = false;
+  Matmul matmul = kDefaultMatmul;  // the backend of every product (the run's agent.matmul)
   int critic_in() const { return (D + G) * (central ? agents : 1); }
   int actor_in() const { return D + (Z > 0 ? Z : G); }
 };
@@ -52,8 +53,11 @@ struct Losses {
 // The rollout's rows and activations, and the update's scratch. Rows are step-major (t * N + row).
 class Workspace {
  public:
-  // Starts a rollout of `steps` x `rows` (buffers are reused across updates).
-  void Begin(const Net& net, int steps, int rows);
+  // Starts a rollout of `steps` x `rows` (buffers are reused across updates). For a backend that
+  // wants them (gemm.h WantsTransposedWeights), copies every weight matrix transposed into the
+  // workspace and points the layers' wt there: the weights must then stay as they are until the
+  // next Begin (A2C steps its optimiser after Backward, and begins again).
+  void Begin(Net& net, int steps, int rows);
 
   // Step t's rows [h, g] from obs [N, D] and goal [N, G] (goal may be null when G = 0), without
   // a forward pass: what Values needs of rows that are only valued (PolicyImpl::InferValue).
@@ -88,8 +92,10 @@ class Workspace {
  private:
   int T_ = 0, N_ = 0, R_ = 0, extra_ = 0, K_ = 0, L_ = 0, B_ = 0;
   std::vector<float> hg_, hz_, eps_, logp_, prob_, mean_, cont_, kl_, extra_hg_, critic_x_;
+  std::vector<float> sd_, iq_;  // [R, Z]: e^(lv / 2) and (learned prior) e^(-lq), from Forward
   std::vector<int32_t> disc_;
   std::vector<std::vector<float>> enc_, prior_, actor_, critic_;  // per layer outputs, all rows
+  std::vector<std::vector<float>> wt_;  // per layer of net (Begin's order) [in, out]: W transposed
   std::vector<float> adv_, dy_, dx_, dhead_, dmean_, dxin_, dst_, dq_;  // scratch of Values and Backward
 };
 

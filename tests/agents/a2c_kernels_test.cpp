@@ -42,15 +42,17 @@ bool Act(kernels::Workspace& ws, const kernels::Net& net, int t, int n, const fl
 
 }  // namespace
 
-TEST_CASE("A2C kernels: the hand-written gradient equals autograd's on the A2C loss", "[kernels]") {
+TEST_CASE("A2C kernels: the hand-written gradient equals autograd's on the A2C loss, on every matmul backend",
+          "[kernels]") {
   int k = 0;
-  for (const auto& c : testing::NetConfigs()) {
-    DYNAMIC_SECTION("config " << k++ << " " << c.bottleneck << " " << c.prior << " " << c.critic) {
+  for (const auto& [c, mm] : testing::NetConfigsByMatmul()) {
+    DYNAMIC_SECTION("config " << k++ << " " << c.bottleneck << " " << c.prior << " " << c.critic << " "
+                              << kernels::MatmulName(mm)) {
       torch::manual_seed(5);
       const NetworkShape shape = c.Shape();
       NetworkOptions o = c.Options();
       o.init_log_std = -0.3;
-      Policy p(shape, o);
+      Policy p(shape, o, /*kernels=*/true, mm);
       {
         torch::NoGradGuard no_grad;
         for (auto& t : p->parameters()) t.normal_(0.0, 0.3);
@@ -176,6 +178,7 @@ TEST_CASE("A2C kernels: the sampler draws from the policy's distribution", "[ker
     p->named_modules()["actor.0"]->as<torch::nn::LinearImpl>()->weight.fill_(std::numeric_limits<float>::quiet_NaN());
     p->named_modules()["logits"]->as<torch::nn::LinearImpl>()->weight.fill_(0.5);
   }
+  ws.Begin(net, 1, N);  // changed weights need a new Begin (it keeps libxsmm's transposed copies)
   CHECK_FALSE(Act(ws, net, 0, N, obs.data_ptr<float>(), nullptr, nullptr, uni.data_ptr<float>(), gauss.data_ptr<float>(),
                      disc.data(), cont.data(), kl.data()));
 }

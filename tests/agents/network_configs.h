@@ -2,6 +2,7 @@
 // by kernels/workspace_test.cpp (Infer = forward) and a2c_kernels_test.cpp (gradient = autograd).
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "agents/policy.h"
@@ -43,6 +44,14 @@ inline std::vector<NetConfig> NetConfigs() {
       {"kl", "normal", {5, 21}, 2, 10}, {"kl", "learned", {}, 3, 4},  {"none", "normal", {7}, 0, 0},
       {"kl", "learned", {5, 10}, 0, 10, 2, "central"}, {"none", "normal", {5}, 2, 6, 4, "central"},
   };
+}
+
+// Every configuration on every matmul backend (agents/kernels/gemm.h).
+inline std::vector<std::pair<NetConfig, agents::kernels::Matmul>> NetConfigsByMatmul() {
+  std::vector<std::pair<NetConfig, agents::kernels::Matmul>> out;
+  for (size_t m = 0; m < agents::kernels::kMatmulNames.size(); ++m)
+    for (const NetConfig& c : NetConfigs()) out.emplace_back(c, static_cast<agents::kernels::Matmul>(m));
+  return out;
 }
 
 }  // namespace infobot::testing

@@ -16,14 +16,15 @@ double TrainReference(bool talk, int updates) {
   auto s = scenarios::MakeScenario("particles/reference");
   scenarios::VectorEnv env(s, 16, 3);
   if (!talk) env.WithholdMessages();  // the no-communication setting: the delivery mask withholds every message
-  // Seed 1. Over seeds 1-7 the talking run ends at 0.11-0.14 in six; seed 3 starts talking late
-  // and ends at 0.31 (measured at the commit that made A2C one loop).
-  torch::manual_seed(1);
+  // Seed 2. Over seeds 1-7 the talking run ends at 0.12-0.16 in six; seed 1 starts talking late
+  // and ends at 0.44 (measured with the libxsmm matmul backend, when it became the default; each
+  // backend rounds differently and so gives each seed another trajectory).
+  torch::manual_seed(2);
   NetworkOptions net;
   net.bottleneck = "none";
   Policy policy(testing::ShapeOf(env), net);
   A2COptions o;
-  o.common.seed = 1;
+  o.common.seed = 2;
   o.common.gamma = 0.9;
   o.common.lr = 2e-3;
   A2C a2c(env, policy, o);

@@ -39,14 +39,16 @@ void Compare(Policy p, const torch::Tensor& obs, const torch::Tensor& goal, cons
 
 }  // namespace
 
-TEST_CASE("Infer equals forward: bottleneck or not, both priors, discrete and Gaussian heads", "[kernels]") {
+TEST_CASE("Infer equals forward: bottleneck or not, both priors, discrete and Gaussian heads, every matmul backend",
+          "[kernels]") {
   int k = 0;
-  for (const auto& c : infobot::testing::NetConfigs()) {
-    DYNAMIC_SECTION("config " << k++ << " " << c.bottleneck << " " << c.prior << " " << c.critic) {
+  for (const auto& [c, mm] : infobot::testing::NetConfigsByMatmul()) {
+    DYNAMIC_SECTION("config " << k++ << " " << c.bottleneck << " " << c.prior << " " << c.critic << " "
+                              << kernels::MatmulName(mm)) {
       torch::manual_seed(3);
       const NetworkShape shape = c.Shape();
       const NetworkOptions o = c.Options();
-      Policy p(shape, o);
+      Policy p(shape, o, /*kernels=*/true, mm);
       // Random weights of a realistic size (the initial logits layer is tiny) and random inputs.
       {
         torch::NoGradGuard no_grad;
