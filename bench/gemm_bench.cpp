@@ -2,7 +2,11 @@
 // shapes, through the kernels' own entry point (agents/kernels/gemm.h Gemm) on each of its four
 // backends: libxsmm (JIT kernels), OpenBLAS (the system BLAS, libblas.so.3), BLIS (loaded privately)
 // and Eigen. Its CSV is bench/results/gemm.csv; docs/performance.md's table is made from it.
-//   build/infobot_bench_gemm [--seconds-per-case S] [--csv FILE] [--openblas-core NAME]
+//   build/infobot_bench_gemm [--seconds-per-case S] [--csv FILE] [--summary FILE] [--commit HASH]
+//                            [--openblas-core NAME]
+// --csv: one row per case and backend (bench/results/gemm/cases.csv); --summary: per backend and
+// product, the geometric-mean GFLOP/s, the flop-weighted fraction of the peak and the wins
+// (bench/results/gemm.csv, the table of docs/performance.md); --commit: the commit column.
 // Every product is row-major C[m, n] = beta C + op(A)[m, k] op(B)[k, n] with the transposes and the
 // beta of the real kernels (dense.cpp Linear and BackwardStack): forward y = x W^T (NoTrans x Trans,
 // beta 1: the bias is preloaded; on W^T stored for libxsmm, as Linear multiplies after
@@ -382,29 +386,64 @@ void PrintSummary(const std::vector<Result>& results) {
   }
 }
 
-void WriteCsv(const std::string& path, const std::vector<Result>& results, double peak, double fma) {
+void WriteCsv(const std::string& path, const std::vector<Result>& results, double peak, double fma,
+              const std::string& machine) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) Die("cannot write " + path);
   std::fprintf(f,
-               "rows,in,out,product,m,n,k,backend,gflops,fraction_of_peak,fraction_of_fma_ceiling,transposed_copy\n");
+               "rows,in,out,product,m,n,k,backend,gflops,fraction_of_peak,fraction_of_fma_ceiling,transposed_copy,"
+               "machine\n");
   for (const Result& r : results)
     for (int b = 0; b < kBackends; ++b)
-      std::fprintf(f, "%d,%d,%d,%s,%d,%d,%d,%s,%.4f,%.5f,%.5f,%s\n", r.g.rows, r.g.in, r.g.out, r.g.product, r.g.m,
-                   r.g.n, r.g.k, Name(b), r.gflops[b], r.gflops[b] / peak, fma > 0 ? r.gflops[b] / fma : 0.0,
-                   r.transposed_copy[b] ? "yes" : "no");
+      std::fprintf(f, "%d,%d,%d,%s,%d,%d,%d,%s,%.4f,%.5f,%.5f,%s,\"%s\"\n", r.g.rows, r.g.in, r.g.out, r.g.product,
+                   r.g.m, r.g.n, r.g.k, Name(b), r.gflops[b], r.gflops[b] / peak, fma > 0 ? r.gflops[b] / fma : 0.0,
+                   r.transposed_copy[b] ? "yes" : "no", machine.c_str());
+  if (std::fclose(f) != 0) Die("cannot write " + path);
+}
+
+// Per backend and product ("all" too): cases, geometric-mean GFLOP/s, the flop-weighted fraction of
+// the peak (all the products' flops over all their time: the large products weigh most), the worst
+// and best case's fraction, and the cases won.
+void WriteSummary(const std::string& path, const std::vector<Result>& results, double peak, const std::string& commit,
+                  const std::string& machine) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) Die("cannot write " + path);
+  std::fprintf(f, "backend,product,cases,gflops_geomean,weighted_pct_of_peak,pct_of_peak_min,pct_of_peak_max,wins,"
+                  "peak_gflops,command,commit,machine\n");
+  for (int b = 0; b < kBackends; ++b)
+    for (const char* product : {"fwd", "dW", "dX", "all"}) {
+      int cases = 0, wins = 0;
+      double log_sum = 0, flops = 0, seconds = 0, lo = 1e9, hi = 0;
+      for (const Result& r : results) {
+        if (std::strcmp(product, "all") != 0 && std::strcmp(product, r.g.product) != 0) continue;
+        ++cases;
+        double lead = 0;
+        wins += Winner(r, &lead) == b;
+        log_sum += std::log(r.gflops[b]);
+        flops += r.g.flops();
+        seconds += r.g.flops() / (r.gflops[b] * 1e9);
+        lo = std::min(lo, r.gflops[b] / peak);
+        hi = std::max(hi, r.gflops[b] / peak);
+      }
+      std::fprintf(f, "%s,%s,%d,%.1f,%.0f,%.0f,%.0f,%d,%.0f,build/infobot_bench_gemm --summary bench/results/gemm.csv,%s,\"%s\"\n",
+                   Name(b), product, cases, std::exp(log_sum / cases), 100 * flops / seconds / 1e9 / peak, 100 * lo,
+                   100 * hi, wins, peak, commit.c_str(), machine.c_str());
+    }
   if (std::fclose(f) != 0) Die("cannot write " + path);
 }
 
 struct Options {
   double seconds = 0.5;       // per case, all backends and rounds together
   std::string csv;            // --csv: one row per (case, backend)
+  std::string summary;        // --summary: one row per (backend, product)
+  std::string commit;         // --commit: the summary's commit column
   std::string openblas_core;  // --openblas-core: OPENBLAS_CORETYPE for the restarted process
 };
 
 Options Parse(int argc, char** argv) {
   Options opt;
   const char* usage =
-      "usage: infobot_bench_gemm [--seconds-per-case S (default 0.5)] [--csv FILE] "
+      "usage: infobot_bench_gemm [--seconds-per-case S (default 0.5)] [--csv FILE] [--summary FILE] [--commit HASH] "
       "[--openblas-core NAME (OPENBLAS_CORETYPE, e.g. SkylakeX; default: OpenBLAS's own choice)]";
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -415,6 +454,10 @@ Options Parse(int argc, char** argv) {
       std::exit(0);
     } else if (arg == "--csv" && value) {
       opt.csv = argv[++i];
+    } else if (arg == "--summary" && value) {
+      opt.summary = argv[++i];
+    } else if (arg == "--commit" && value) {
+      opt.commit = argv[++i];
     } else if (arg == "--openblas-core" && value) {
       opt.openblas_core = argv[++i];
     } else if (arg == "--seconds-per-case" && value && (opt.seconds = std::strtod(value, &end)) > 0 &&
@@ -487,9 +530,14 @@ int main(int argc, char** argv) {
       results.size(), kBackends, kTolerance);
   PrintTable(results, peak);
   PrintSummary(results);
+  const std::string machine = CpuModel() + ", 1 thread";
   if (!opt.csv.empty()) {
-    WriteCsv(opt.csv, results, peak, std::max(fma512, fma256));
+    WriteCsv(opt.csv, results, peak, std::max(fma512, fma256), machine);
     std::printf("\nCSV: %s\n", opt.csv.c_str());
+  }
+  if (!opt.summary.empty()) {
+    WriteSummary(opt.summary, results, peak, opt.commit, machine);
+    std::printf("summary CSV: %s\n", opt.summary.c_str());
   }
   return 0;
 }
