@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "agents/kernels/gemm.h"
 #include "agents/threads.h"
 #include "core/error.h"
 #include "runner/experiment.h"
@@ -25,9 +26,19 @@ namespace {
 // resumed run hits the same points as an uninterrupted one.
 bool Crossed(int64_t before, int64_t now, int64_t every) { return every > 0 && now / every > before / every; }
 
+// The kernels' matmul backend as this process runs it (gemm.h MatmulDescription: library, version,
+// the kernels it picked, e.g. libxsmm's JIT target), for a run whose config names one (learning
+// agents): with the config and the commit it says what produced the run's numbers. Empty otherwise.
+std::string MatmulUsed(const Experiment& e) {
+  const Json& agent = e.resolved.contains("agent") ? e.resolved["agent"] : Json();
+  if (!agent.is_object() || !agent.value("fast", false) || !agent.contains("matmul")) return "";
+  return agents::kernels::MatmulDescription(agents::kernels::ParseMatmul(agent["matmul"].get<std::string>()));
+}
+
 void WriteSummary(const std::string& dir, const std::string& status, int64_t steps, int64_t updates, double wall,
-                  const Json& final_row, const std::string& error = "") {
+                  const Json& final_row, const std::string& matmul, const std::string& error = "") {
   Json s = {{"status", status}, {"env_steps", steps}, {"updates", updates}, {"wall_seconds", wall}};
+  if (!matmul.empty()) s["matmul"] = matmul;
   Json fin = Json::object();
   for (auto it = final_row.begin(); it != final_row.end(); ++it) {
     if (it.key() == "wall_seconds" || it.key() == "sps" || it.value().is_null()) continue;
@@ -140,9 +151,10 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
   const int64_t keep = resume ? ckpt.Resume(*agent, run_dir, &wall_before) : -1;
   const int64_t start_steps = agent->env_steps();
   const RunMetrics metrics(e);
+  const std::string matmul = MatmulUsed(e);
   MetricsWriter writer(run_dir, metrics.columns(), keep);
   Json last_row = Json::object(), last_eval = Json::object();
-  WriteSummary(run_dir, "running", agent->env_steps(), agent->updates(), wall(), last_row);
+  WriteSummary(run_dir, "running", agent->env_steps(), agent->updates(), wall(), last_row, matmul);
   std::string grounding;  // the last evaluation's grounding tables (grounding.md at the end)
 
   while (agent->env_steps() < e.env_steps) {
@@ -152,7 +164,7 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
     const bool last = steps >= e.env_steps;
     if (stop && stop->load() && !last) {
       ckpt.Save(*agent, wall());
-      WriteSummary(run_dir, "interrupted", steps, agent->updates(), wall(), last_row);
+      WriteSummary(run_dir, "interrupted", steps, agent->updates(), wall(), last_row, matmul);
       return 130;
     }
     const bool do_eval = e.evaluates() && (last || Crossed(before, steps, e.eval_every));
@@ -183,7 +195,7 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
   if (!grounding.empty())
     WriteFileAtomic((fs::path(run_dir) / "grounding.md").string(),
                     "# Grounding: each symbol's most frequent speaker label, P(label | symbol)\n\n" + grounding);
-  WriteSummary(run_dir, "complete", agent->env_steps(), agent->updates(), wall(), last_row);
+  WriteSummary(run_dir, "complete", agent->env_steps(), agent->updates(), wall(), last_row, matmul);
   return 0;
 }
 

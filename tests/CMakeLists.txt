@@ -69,6 +69,12 @@ add_test(NAME cli:run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_test.sh $
 set_tests_properties(cli:run PROPERTIES LABELS "cli" TIMEOUT 600)
 
 # docs/scenarios.md is generated from the parameter tables; stale is a failure.
+# The README's quick check run to the end, its table compared with the README's (digit for digit on
+# the documented kernels).
+add_test(NAME cli:quick-check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/quick_check_test.sh $<TARGET_FILE:infobot>
+                                           ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli:quick-check PROPERTIES LABELS "cli" TIMEOUT 600)
+
 add_test(NAME cli:docs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/docs_test.sh $<TARGET_FILE:infobot>
                                     ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli:docs PROPERTIES LABELS "cli")
