@@ -210,7 +210,7 @@ PolicyOutput PolicyImpl::Infer(const torch::Tensor& obs, const torch::Tensor& go
   const auto g = goal.to(torch::kFloat32).contiguous();
   const auto e = eps.defined() ? eps.to(torch::kFloat32).contiguous() : torch::Tensor();
   const int n = static_cast<int>(x.size(0));
-  infer_.Begin(net, 1, n);
+  infer_.Begin(net, 1, n, /*transposed_weights=*/false);  // one pass: each product transposes what it runs
   infer_.Forward(net, 0, x.data_ptr<float>(), net.G > 0 ? g.data_ptr<float>() : nullptr,
                  e.defined() ? e.data_ptr<float>() : nullptr);
   auto rows = [n](const float* p, int width) { return torch::from_blob(const_cast<float*>(p), {n, width}).clone(); };
@@ -266,7 +266,7 @@ torch::Tensor PolicyImpl::InferValue(const torch::Tensor& obs, const torch::Tens
   const auto x = obs.reshape({obs.size(0), -1}).to(torch::kFloat32).contiguous();
   const auto g = goal.to(torch::kFloat32).contiguous();
   const int n = static_cast<int>(x.size(0));
-  infer_.Begin(net, 1, n);
+  infer_.Begin(net, 1, n, /*transposed_weights=*/false);  // the critic alone
   infer_.SetRows(net, 0, x.data_ptr<float>(), net.G > 0 ? g.data_ptr<float>() : nullptr);
   return torch::from_blob(const_cast<float*>(infer_.Values(net, nullptr, nullptr)), {n}).clone();
 }

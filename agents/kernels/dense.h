@@ -5,7 +5,7 @@
 // training step (docs/performance.md); these kernels remove them. Matrix products go to the run's
 // matmul backend (gemm.h: libxsmm by default, OpenBLAS, BLIS or Eigen), one thread. Element-wise
 // loops are written for the compiler to vectorise. No LibTorch header here: the tests hold every
-// kernel to LibTorch's operator (tests/agents/kernels_*_test.cpp).
+// kernel to LibTorch's operator (tests/agents/kernels/*_test.cpp, tests/agents/a2c_kernels_test.cpp).
 #pragma once
 
 #include <cmath>
@@ -40,8 +40,8 @@ void Linear(Matmul mm, const Layer& L, const float* x, int n, int ldx, float* y,
 // (dense.cpp gives the method); NaN stays NaN so that the trainers' NaN guard sees it.
 void TanhInPlace(float* x, size_t n);
 // x[i] <- exp(x[i]) for n contiguous floats, vectorised (std::exp is a scalar libm call): relative
-// error below 3e-7 against std::exp; 0 below -87.3 (where float's normal range ends), finite up to
-// 88.3 (larger x gives exp(88.3)), NaN stays NaN.
+// error below 3e-7 against std::exp; 0 below -87.3 (just above where float's normal range ends,
+// -87.34), finite up to 88.3 (larger x gives exp(88.3)), NaN stays NaN.
 void ExpInPlace(float* x, size_t n);
 // dy *= 1 - y^2: tanh's derivative from its output y.
 void TanhBackward(float* dy, const float* y, size_t n);

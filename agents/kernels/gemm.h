@@ -49,9 +49,9 @@ std::string MatmulDescription(Matmul m);
 
 // Row-major C[m, n] = beta C + op(A) op(B), alpha 1, beta 0 or 1. A is stored [k, m] when trans_a,
 // else [m, k]; B is stored [n, k] when trans_b, else [k, n]; lda, ldb, ldc are the stored row
-// strides. With libxsmm, trans_b without trans_a has no JIT kernel (libxsmm 1.17 generates none for
-// that pattern): B is then transposed into a per-thread scratch buffer first, which costs a pass
-// over B; pass pre-transposed weights where the same B is used several times (Layer::wt).
+// strides. With libxsmm, a transposed B has no JIT kernel (libxsmm 1.17 generates none for that
+// pattern): B is then transposed into a per-thread scratch buffer first, which costs a pass over
+// B; pass pre-transposed weights where the same B is used several times (Layer::wt).
 void Gemm(Matmul backend, bool trans_a, bool trans_b, int m, int n, int k, const float* a, int lda, const float* b,
           int ldb, float beta, float* c, int ldc);
 

@@ -34,8 +34,8 @@ void CriticRows(const Net& net, const float* hg, int n, float* out) {
 
 }  // namespace
 
-void Workspace::Begin(Net& net, int steps, int rows) {
-  if (WantsTransposedWeights(net.matmul)) {
+void Workspace::Begin(Net& net, int steps, int rows, bool transposed_weights) {
+  if (transposed_weights && WantsTransposedWeights(net.matmul)) {
     size_t i = 0;
     auto keep = [&](Layer& L) {
       if (L.out == 0) return;

@@ -2,9 +2,9 @@
 // forward pass that acting (PolicyImpl::Infer) and A2C's rollout share, and A2C's hand-written
 // backward pass through the activations that forward pass kept (no second forward pass, no
 // autograd graph, no per-operator dispatch). A2C's loop (a2c.cpp) drives it through its kernel
-// backend (a2c_kernels.cpp); tests/agents/kernels_a2c_test.cpp holds the gradient to LibTorch's
-// autograd on the same loss, configuration by configuration, and kernels_infer_test.cpp holds the
-// forward pass to PolicyImpl::forward.
+// backend (a2c_kernels.cpp); tests/agents/a2c_kernels_test.cpp holds the gradient to LibTorch's
+// autograd on the same loss, configuration by configuration, and kernels/workspace_test.cpp holds
+// the forward pass to PolicyImpl::forward.
 //
 // The loss is A2C's (a2c.h), with M = T * N rows and A = R - V (returns given):
 //   L = -mean(A.detach * log pi(a)) + value_coef * mean(A^2) - entropy_coef * mean(H) + beta * mean(KL)
@@ -53,11 +53,13 @@ struct Losses {
 // The rollout's rows and activations, and the update's scratch. Rows are step-major (t * N + row).
 class Workspace {
  public:
-  // Starts a rollout of `steps` x `rows` (buffers are reused across updates). For a backend that
-  // wants them (gemm.h WantsTransposedWeights), copies every weight matrix transposed into the
-  // workspace and points the layers' wt there: the weights must then stay as they are until the
-  // next Begin (A2C steps its optimiser after Backward, and begins again).
-  void Begin(Net& net, int steps, int rows);
+  // Starts a rollout of `steps` x `rows` (buffers are reused across updates). With
+  // `transposed_weights` and a backend that wants them (gemm.h WantsTransposedWeights), copies
+  // every weight matrix transposed into the workspace and points the layers' wt there: the weights
+  // must then stay as they are until the next Begin (A2C steps its optimiser after Backward, and
+  // begins again). Without, each product transposes what it needs as it runs (gemm.h Gemm): the
+  // cheaper choice for a single forward pass that runs only some of the layers (PolicyImpl::Infer).
+  void Begin(Net& net, int steps, int rows, bool transposed_weights = true);
 
   // Step t's rows [h, g] from obs [N, D] and goal [N, G] (goal may be null when G = 0), without
   // a forward pass: what Values needs of rows that are only valued (PolicyImpl::InferValue).

@@ -17,8 +17,10 @@ double TrainReference(bool talk, int updates) {
   scenarios::VectorEnv env(s, 16, 3);
   if (!talk) env.WithholdMessages();  // the no-communication setting: the delivery mask withholds every message
   // Seed 2. Over seeds 1-7 the talking run ends at 0.12-0.16 in six; seed 1 starts talking late
-  // and ends at 0.44 (measured with the libxsmm matmul backend, when it became the default; each
-  // backend rounds differently and so gives each seed another trajectory).
+  // and ends at 0.44 (measured with the libxsmm matmul backend, when it became the default, on an
+  // AVX-512 CPU: libxsmm's JIT target cpx). Each backend, and libxsmm on a CPU with another
+  // instruction set, rounds differently and gives each seed another trajectory: on such a machine
+  // this seed has about the same 6-in-7 chance of talking in time, not the certainty it has here.
   torch::manual_seed(2);
   NetworkOptions net;
   net.bottleneck = "none";

@@ -1,7 +1,8 @@
 // tests/agents/kernels/gemm_test.cpp — every matmul backend (agents/kernels/gemm.h) against a plain
 // double-precision loop, on random shapes including the awkward ones: one row, one column, odd
 // sizes, an empty sum, every transpose pattern, leading dimensions wider than the rows, beta 0 and
-// 1; the blocked transpose; the backend names; and BLIS kept out of LibTorch's BLAS calls.
+// 1, seeded random shapes; empty products; the transpose; the backend names; and BLIS kept out of
+// LibTorch's BLAS calls.
 #include <dlfcn.h>
 
 #include <catch2/catch.hpp>
@@ -59,13 +60,21 @@ double MaxError(Matmul mm, const Case& c, std::mt19937& rng) {
   return err / scale;
 }
 
+// The layers' shapes and the awkward ones (one row or column, odd sizes, an empty sum), each with
+// every transpose pattern, beta 0 and 1, and contiguous or padded rows; then 60 seeded random
+// shapes (1..70 each way) with random transposes, beta and padding.
 std::vector<Case> Cases() {
   std::vector<Case> cases;
   const int shapes[][3] = {{1, 1, 1},   {1, 128, 20}, {16, 1, 128}, {7, 5, 3},     {33, 17, 65},
                            {16, 128, 0}, {80, 64, 128}, {128, 20, 80}, {5, 64, 512}, {320, 256, 400}};
   for (const auto& s : shapes)
     for (int t = 0; t < 4; ++t)
-      for (float beta : {0.f, 1.f}) cases.push_back({s[0], s[1], s[2], (t & 1) != 0, (t & 2) != 0, beta, t == 3 ? 3 : 0});
+      for (float beta : {0.f, 1.f})
+        for (int pad : {0, 3}) cases.push_back({s[0], s[1], s[2], (t & 1) != 0, (t & 2) != 0, beta, pad});
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> size(1, 70), bit(0, 1), pad(0, 5);
+  for (int i = 0; i < 60; ++i)
+    cases.push_back({size(rng), size(rng), size(rng), bit(rng) == 1, bit(rng) == 1, bit(rng) ? 1.f : 0.f, pad(rng)});
   return cases;
 }
 
@@ -87,7 +96,16 @@ TEST_CASE("matmul: every backend equals a double-precision loop on every transpo
   }
 }
 
-TEST_CASE("matmul: the blocked transpose moves every element, also for sizes off the block", "[kernels]") {
+TEST_CASE("matmul: an empty product (m or n 0) writes nothing, on every backend", "[kernels]") {
+  for (size_t b = 0; b < kMatmulNames.size(); ++b) {
+    float a[4] = {1, 2, 3, 4}, w[4] = {1, 2, 3, 4}, c[4] = {-1, -1, -1, -1};
+    Gemm(static_cast<Matmul>(b), false, false, 0, 2, 2, a, 2, w, 2, 0.f, c, 2);
+    Gemm(static_cast<Matmul>(b), false, true, 2, 0, 2, a, 2, w, 2, 0.f, c, 2);
+    for (float v : c) CHECK(v == -1.f);
+  }
+}
+
+TEST_CASE("matmul: the transpose moves every element, for square, wide, tall and one-element matrices", "[kernels]") {
   for (auto [rows, cols] : {std::pair{1, 1}, {3, 40}, {16, 16}, {37, 19}}) {
     std::vector<float> src(rows * cols), dst(rows * cols, -1.f);
     for (int i = 0; i < rows * cols; ++i) src[i] = static_cast<float>(i);
