@@ -72,7 +72,7 @@ set_tests_properties(cli:run PROPERTIES LABELS "cli" TIMEOUT 600)
 # The README's quick check run to the end, its table compared with the README's (digit for digit on
 # the documented kernels).
 add_test(NAME cli:quick-check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/quick_check_test.sh $<TARGET_FILE:infobot>
-                                           ${PROJECT_SOURCE_DIR})
+                                           ${PROJECT_SOURCE_DIR} "${CMAKE_BUILD_TYPE}")
 set_tests_properties(cli:quick-check PROPERTIES LABELS "cli" TIMEOUT 600)
 
 add_test(NAME cli:docs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/docs_test.sh $<TARGET_FILE:infobot>

@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
-# tests/cli/quick_check_test.sh BIN SOURCE_DIR — the README's quick check, run to the end: `infobot
-# run scenarios/presets/tmaze_compare.json` must print the README's table. A seed gives one
-# trajectory per machine and matmul backend (docs/algorithms.md), so the table is compared digit
-# for digit where the runs' kernels are the ones the README documents (each run's summary.json
-# names them: libxsmm's JIT kernels for DOCUMENTED_TARGET below); on another CPU the kernels round
-# differently and only what the README concludes is checked: every variant solves the maze (eval
-# success >= 0.9) and the KL without its cost is over 10x the KL with it.
+# tests/cli/quick_check_test.sh BIN SOURCE_DIR BUILD_TYPE — the README's quick check, run to the
+# end: `infobot run scenarios/presets/tmaze_compare.json` must print the README's table. A seed
+# gives one trajectory per machine, matmul backend and build (docs/algorithms.md), so the table is
+# compared digit for digit in the Release build (what the README's commands build) where the runs'
+# kernels are the ones the README documents (each run's summary.json names them: libxsmm's JIT
+# kernels for DOCUMENTED_TARGET below). Elsewhere (another CPU, or the sanitizer build, whose
+# compiler flags round the element-wise kernels differently) only what the README concludes is
+# checked: every variant solves the maze (eval success >= 0.9) and the KL without its cost is over
+# 10x the KL with it.
 set -u
 bin=$1
 src=$2
+build_type=${3:-}
 DOCUMENTED_TARGET="libxsmm: libxsmm 1.17, JIT kernels for cpx (CPUID)"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -29,7 +32,7 @@ targets=$(sed -n 's/.*"matmul": "\(.*\)",*$/\1/p' runs/tmaze_compare/*/seed-*/su
 if [ -z "$targets" ]; then
   echo "FAIL quick check: the runs' summary.json name no matmul backend (\"matmul\")"; exit 1
 fi
-if [ "$targets" = "$DOCUMENTED_TARGET" ]; then
+if [ "$targets" = "$DOCUMENTED_TARGET" ] && [ "$build_type" = "Release" ]; then
   if ! diff -u want.txt got.txt; then
     echo "FAIL quick check: the report differs from README.md's table (diff above: - README, + this run)"
     exit 1
@@ -37,7 +40,7 @@ if [ "$targets" = "$DOCUMENTED_TARGET" ]; then
   echo "quick check: the report equals README.md's table digit for digit ($targets)"
   exit 0
 fi
-echo "quick check: this machine runs '$targets', not the README's '$DOCUMENTED_TARGET': checking the conclusions only"
+echo "quick check: this build ($build_type) runs '$targets'; the README's table is from the Release build on '$DOCUMENTED_TARGET': checking the conclusions only"
 mean() {  # the mean of a metric's row for a variant column (baseline 1, infobot 2, zero_kl 3)
   grep -E "^\| $1 \|" "$report" | awk -F'|' -v c="$2" '{ split($(c + 2), a, " "); print a[1] }'
 }
