@@ -15,6 +15,18 @@ namespace {
 
 size_t Sz(int rows, int cols) { return static_cast<size_t>(rows) * static_cast<size_t>(cols); }
 
+// e^f for |f| <= ln(2) / 2 by its Taylor series to degree 6 (truncation below 1.3e-7), Horner's
+// rule: the shared core of TanhInPlace and ExpInPlace, inlined into their vectorised loops.
+inline float ExpTaylor6(float f) {
+  float p = 1.f / 720.f;
+  p = p * f + 1.f / 120.f;
+  p = p * f + 1.f / 24.f;
+  p = p * f + 1.f / 6.f;
+  p = p * f + 0.5f;
+  p = p * f + 1.f;
+  return p * f + 1.f;
+}
+
 }  // namespace
 
 // tanh(x) = 1 - 2 / (exp(2x) + 1) on x clamped to [-9, 9] (tanh(9) is 1 in float), exp by range
@@ -31,13 +43,7 @@ INFOBOT_VECTOR_CLONES void TanhInPlace(float* x, size_t n) {
     const float t = xc * 2.8853900817779268f;                       // 2x / ln 2
     const int32_t k = static_cast<int32_t>(t + 64.5f) - 64;          // nearest integer (t > -64)
     const float f = (t - static_cast<float>(k)) * 0.6931471805599453f;  // |f| <= ln(2) / 2
-    float p = 1.f / 720.f;
-    p = p * f + 1.f / 120.f;
-    p = p * f + 1.f / 24.f;
-    p = p * f + 1.f / 6.f;
-    p = p * f + 0.5f;
-    p = p * f + 1.f;
-    p = p * f + 1.f;
+    const float p = ExpTaylor6(f);
     const float two_k = __builtin_bit_cast(float, (k + 127) << 23);
     const float y = 1.f - 2.f / (p * two_k + 1.f);
     x[i] = nan ? xi : y;
@@ -57,13 +63,7 @@ INFOBOT_VECTOR_CLONES void ExpInPlace(float* x, size_t n) {
     const int32_t k = static_cast<int32_t>(xc * 1.4426950408889634f + 128.5f) - 128;  // nearest (> -128)
     const float kf = static_cast<float>(k);
     const float f = (xc - kf * 0.693359375f) + kf * 2.12194440e-4f;
-    float p = 1.f / 720.f;
-    p = p * f + 1.f / 120.f;
-    p = p * f + 1.f / 24.f;
-    p = p * f + 1.f / 6.f;
-    p = p * f + 0.5f;
-    p = p * f + 1.f;
-    p = p * f + 1.f;
+    const float p = ExpTaylor6(f);
     const float two_k = __builtin_bit_cast(float, (k + 127) << 23);
     x[i] = nan ? xi : (xi < -87.3f ? 0.f : p * two_k);
   }

@@ -152,6 +152,7 @@ bool Workspace::Sample(const Net& net, int t, const float* uniforms, const float
   const int N = N_, row0 = t * N;
   if (L_ > 0) {
     float* lp = logp_.data() + Sz(row0, L_);
+    max_.resize(Sz(N, K_));  // each component's largest logit, from the first pass to the second
     for (int r = 0; r < N; ++r) {
       float* row = lp + Sz(r, L_);
       int off = 0;
@@ -161,6 +162,7 @@ bool Workspace::Sample(const Net& net, int t, const float* uniforms, const float
         float mx = row[off];
         for (int j = 1; j < n; ++j) mx = std::max(mx, row[off + j]);
         for (int j = 0; j < n; ++j) pr[j] = row[off + j] - mx;
+        max_[Sz(r, K_) + k] = mx;
         off += n;
       }
     }
@@ -171,8 +173,7 @@ bool Workspace::Sample(const Net& net, int t, const float* uniforms, const float
       for (int k = 0; k < K_; ++k) {
         const int n = net.nvec[k];
         float* pr = prob_.data() + Sz(row0 + r, L_) + off;
-        float mx = row[off];
-        for (int j = 1; j < n; ++j) mx = std::max(mx, row[off + j]);
+        const float mx = max_[Sz(r, K_) + k];
         float total = 0.f;
         for (int j = 0; j < n; ++j) total += pr[j];
         const float lse = mx + std::log(total);

@@ -95,6 +95,7 @@ class Workspace {
   int T_ = 0, N_ = 0, R_ = 0, extra_ = 0, K_ = 0, L_ = 0, B_ = 0;
   std::vector<float> hg_, hz_, eps_, logp_, prob_, mean_, cont_, kl_, extra_hg_, critic_x_;
   std::vector<float> sd_, iq_;  // [R, Z]: e^(lv / 2) and (learned prior) e^(-lq), from Forward
+  std::vector<float> max_;      // [N, K]: Sample's largest logit per row and component
   std::vector<int32_t> disc_;
   std::vector<std::vector<float>> enc_, prior_, actor_, critic_;  // per layer outputs, all rows
   std::vector<std::vector<float>> wt_;  // per layer of net (Begin's order) [in, out]: W transposed
