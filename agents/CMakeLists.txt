@@ -30,7 +30,7 @@ target_link_libraries(infobot_kernels PUBLIC infobot_flags PRIVATE Eigen3::Eigen
 # (tanh and sqrt among them); neither FP traps nor errno are read.
 target_compile_options(infobot_kernels PRIVATE -fno-trapping-math -fno-math-errno)
 
-add_library(infobot_agent_options STATIC options.cpp algorithm.cpp)
+add_library(infobot_agent_options STATIC options.cpp algorithm.cpp explore/bonus_specs.cpp)
 target_link_libraries(infobot_agent_options PUBLIC infobot_scenarios)
 
 infobot_registry_library(infobot_algorithm_specs
@@ -52,8 +52,12 @@ add_library(infobot_agents STATIC
   checkpoint.cpp
   trainer_registry.cpp
   explore/visit_counts.cpp
-  explore/count.cpp
   explore/infobot.cpp
+  explore/icm.cpp
+  explore/rnd.cpp
+  explore/vime.cpp
+  explore/bonus_nets.cpp
+  explore/make_bonus.cpp
   threads.cpp
   goal_provider.cpp
   evaluate.cpp

@@ -70,8 +70,7 @@ UpdateStats A2C::Update() {
 
     t0 = Clock::now();
     if (bonus_) {
-      const auto b = bonus_->Reward(bonus_obs, bonus_goal).contiguous();
-      stats.bonus += b.mean().item<double>() / T;
+      const auto b = StepBonus(bonus_obs, bonus_goal, torch::from_blob(r, {N}).clone(), {}, T, &stats);
       for (int i = 0; i < N; ++i) r[i] += b.data_ptr<float>()[i];
     }
     bool time_limit = false;
@@ -95,6 +94,7 @@ UpdateStats A2C::Update() {
       returns_[j] = ret;
     }
   }
+  UpdateBonus(&stats);  // a learned bonus trains on the rollout it saw
   stats.seconds_forward += Since(t0);
 
   // 3. One gradient step on the whole rollout: the loss's gradient, clipping, RMSProp.

@@ -50,6 +50,23 @@ torch::Tensor EnvTensors::Goal() const {
 torch::Tensor EnvTensors::FinalGoal() const {
   return shape_.goal_dim > 0 ? Rows(env_.final_goal(), shape_.goal_dim) : torch::zeros({rows_, 0});
 }
+torch::Tensor EnvTensors::NextObs() const {
+  auto next = Obs();
+  const auto done = Done();
+  if (!done.any().item<bool>()) return next;
+  auto mask = done.to(torch::kBool);
+  for (int64_t d = 1; d < next.dim(); ++d) mask = mask.unsqueeze(-1);
+  return torch::where(mask, FinalObs(), next);
+}
+torch::Tensor EnvTensors::DiscreteActions() const {
+  const int64_t K = static_cast<int64_t>(shape_.nvec.size());
+  if (K == 0) return torch::zeros({rows_, 0}, torch::kInt64);
+  return torch::from_blob(env_.discrete_actions(), {rows_, K}, torch::kInt32).to(torch::kInt64);
+}
+torch::Tensor EnvTensors::ContinuousActions() const {
+  if (shape_.box_dim == 0) return torch::zeros({rows_, 0});
+  return Rows(env_.continuous_actions(), shape_.box_dim);
+}
 torch::Tensor EnvTensors::Reward() const { return Rows(env_.reward(), 1).view({rows_}); }
 
 namespace {

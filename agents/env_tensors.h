@@ -37,6 +37,13 @@ class EnvTensors {
   torch::Tensor Goal() const;       // [N, G]
   torch::Tensor FinalObs() const;   // last observation of the episodes that ended on this step
   torch::Tensor FinalGoal() const;
+  // [N, obs_shape...] after a step: the observation each row's action led to (FinalObs() where
+  // the episode ended on this step, Obs() elsewhere): the successor s' of an exploration bonus.
+  torch::Tensor NextObs() const;
+  // [N, K] int64: the discrete actions of the last step (K = the components; [N, 0] without).
+  torch::Tensor DiscreteActions() const;
+  // [N, D] float: the continuous actions the last step applied (after clipping to the box).
+  torch::Tensor ContinuousActions() const;
   torch::Tensor Reward() const;     // [N]
   torch::Tensor Terminated() const; // [N] float 0/1 (instance flag repeated per agent)
   torch::Tensor Truncated() const;

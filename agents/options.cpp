@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "agents/algorithm.h"
+#include "agents/explore/bonus_specs.h"
 #include "agents/kernels/gemm.h"
 
 #include "core/error.h"
@@ -49,6 +50,34 @@ std::string Capable(bool AlgorithmSpec::*flag, bool quoted) {
     if (AlgorithmRegistry::Get().Find(n)->*flag) names.push_back(quoted ? "\"" + n + "\"" : n);
   std::string out;
   for (size_t i = 0; i < names.size(); ++i) out += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+  return out;
+}
+
+// agent.bonus: "type" picks the table (explore/bonus_specs.cpp), which reads every other key.
+BonusOptions ReadBonus(const Json& b, const std::string& path, const AgentConfig& c, const AlgorithmSpec& spec) {
+  if (!b.is_object()) throw ConfigError(path, "expected an object such as {\"type\": \"count\", \"beta\": 0.01}, got " + DescribeValue(b));
+  BonusOptions out;
+  {
+    ObjectReader q(b, path);
+    out.type = q.Choice("type", out.type, BonusTypes());
+  }
+  const std::string type_path = JoinPath(path, "type");
+  Json rest = b;
+  rest.erase("type");
+  if (!out.enabled()) {
+    if (!rest.empty())
+      throw ConfigError(JoinPath(path, rest.begin().key()),
+                        "bonus type \"none\" takes no parameters (set \"type\" to one of " + JoinQuoted(BonusTypes()) + ")");
+    return out;
+  }
+  out.params = FindBonusSpec(out.type)->params.Resolve(rest, path);
+  if (!spec.bonus)
+    throw ConfigError(type_path, "exploration bonuses are not implemented for " + c.algorithm + " (use \"none\", or a2c, ppo or reinforce)");
+  if (c.algorithm == "ppo" && c.options.Bool("normalize_obs"))
+    throw ConfigError(type_path, "the bonus reads the raw observations and ppo's normalize_obs feeds the normalised ones: turn one of them off");
+  if (out.type == "infobot" && out.params.Str("checkpoint").empty())
+    throw ConfigError(JoinPath(path, "checkpoint"), "the infobot bonus needs the training checkpoint whose encoder it freezes "
+                                                    "(\"checkpoint\": \"runs/.../checkpoints/latest.pt\")");
   return out;
 }
 
@@ -106,8 +135,7 @@ Json AgentConfig::ToJson() const {
   if (comm.predict_goal != 0) j["comm"]["predict_goal"] = comm.predict_goal;
   if (goal.enabled()) j["goal"] = Json{{"type", goal.type}, {"buffer", goal.buffer}, {"refresh", goal.refresh}};
   j["bonus"] = Json{{"type", bonus.type}};
-  if (bonus.type != "none") j["bonus"]["beta"] = bonus.beta;
-  if (bonus.type == "infobot") j["bonus"]["checkpoint"] = bonus.checkpoint;
+  if (bonus.enabled()) j["bonus"].update(bonus.params.ToJson());
   return j;
 }
 
@@ -134,24 +162,7 @@ AgentConfig AgentConfig::FromJson(const Json& j, const std::string& path) {
                                     "learners, whose heads can read their input directly");
   const Json* o = r.Optional("options");
   c.options = spec.options.Resolve(o ? *o : Json(), r.PathOf("options"));
-  if (const Json* b = r.Optional("bonus")) {
-    ObjectReader q(*b, r.PathOf("bonus"));
-    c.bonus.type = q.Choice("type", c.bonus.type, {"none", "count", "infobot"});
-    c.bonus.beta = q.Float("beta", c.bonus.beta, 0.0, 1e6);
-    c.bonus.checkpoint = q.String("checkpoint", "");
-    if (c.bonus.type == "infobot" && c.bonus.checkpoint.empty())
-      throw ConfigError(q.PathOf("checkpoint"), "the infobot bonus needs the training checkpoint whose encoder it freezes "
-                                                "(\"checkpoint\": \"runs/.../checkpoints/latest.pt\")");
-    if (c.bonus.type != "none" && !spec.bonus)
-      throw ConfigError(q.PathOf("type"), "exploration bonuses are not implemented for " + c.algorithm +
-                                              " (use \"none\", or a2c, ppo or reinforce)");
-    if (c.bonus.type != "none" && c.algorithm == "ppo" && c.options.Bool("normalize_obs"))
-      throw ConfigError(q.PathOf("type"), "the bonus reads the raw observations and ppo's normalize_obs feeds the "
-                                              "normalised ones: turn one of them off");
-    if (c.bonus.type != "infobot" && !c.bonus.checkpoint.empty())
-      throw ConfigError(q.PathOf("checkpoint"), "only the infobot bonus reads a checkpoint (type is \"" + c.bonus.type + "\")");
-    q.Finish();
-  }
+  if (const Json* b = r.Optional("bonus")) c.bonus = ReadBonus(*b, r.PathOf("bonus"), c, spec);
   if (const Json* g = r.Optional("goal")) {
     ObjectReader q(*g, r.PathOf("goal"));
     c.goal.type = q.Choice("type", c.goal.type, {"none", "high_value", "low_value"});

@@ -6,7 +6,8 @@
 //   {"algorithm": "a2c",                                   a registered algorithm (algorithm.h)
 //    "network": {NetworkOptions},                          see NetworkOptions below
 //    "options": {...},                                     the algorithm's parameter table (its *_spec.cpp)
-//    "bonus":   {"type": "none" | "count" | "infobot", "beta": 0.01, "checkpoint": "path.pt"},
+//    "bonus":   {"type": "none" | "count" | "infobot" | "icm" | "rnd" | "vime", ...}
+//                                                          the type's parameter table (explore/bonus_specs.cpp)
 //    "comm":    {"mode": "on" | "off" | "gate", "tau": 0.05},
 //    "goal":    {"type": "none" | "high_value" | "low_value", "buffer": 20000, "refresh": 10000}}
 #pragma once
@@ -149,10 +150,11 @@ struct GoalOptions {
   bool enabled() const { return type != "none"; }
 };
 
+// agent.bonus: the type and its parameter table resolved (explore/bonus_specs.h; empty for "none").
 struct BonusOptions {
-  std::string type = "none";  // "none" | "count" | "infobot"
-  double beta = 0.01;
-  std::string checkpoint;     // infobot: the training checkpoint whose encoder is frozen
+  std::string type = "none";  // "none" | a BonusSpecs() name
+  scenarios::Params params;
+  bool enabled() const { return type != "none"; }
 };
 
 // Communication (particle scenarios): "on" delivers every message; "off" withholds all of them (the

@@ -117,11 +117,7 @@ UpdateStats PPO::Update() {
     stats.seconds_env += Since(t0);
 
     t0 = Clock::now();
-    if (bonus_) {
-      const auto b = bonus_->Reward(obs_, goal_);
-      stats.bonus += b.mean().item<double>() / T;
-      r = r + b;
-    }
+    if (bonus_) r = r + StepBonus(obs_, goal_, r, {}, T, &stats);
     if (truncated.any().item<bool>()) {
       torch::NoGradGuard no_grad;
       r = r + gamma * truncated * policy_->InferValue(policy_->Normalise(io_.FinalObs()), CurrentFinalGoal(), hidden_);
@@ -136,6 +132,8 @@ UpdateStats PPO::Update() {
     env_steps_ += env_.num_envs();
     stats.seconds_forward += Since(t0);
   }
+
+  UpdateBonus(&stats);  // a learned bonus trains on the rollout it saw
 
   // 2. Generalised advantage estimation.
   auto t0 = Clock::now();

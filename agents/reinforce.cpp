@@ -1,6 +1,7 @@
 // agents/reinforce.cpp — see reinforce.h. The whole algorithm is Update(): episodes, returns, step.
 #include "agents/reinforce.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "agents/trainer_registry.h"
@@ -65,7 +66,7 @@ UpdateStats Reinforce::Update() {
     const auto done = io_.Done();
     io_.CollectEpisodes(&episode_log_, common_.episode_window, &episodes_);
     stats.seconds_env += Since(t0);
-    if (bonus_) r = r + bonus_->Reward(obs_, goal_);
+    if (bonus_) r = r + StepBonus(obs_, goal_, r, live, 1, &stats);
     rewards.push_back((r - beta * kl) * live);  // the modified reward, zero after the episode's end
     env_steps_ += static_cast<int64_t>(live.sum().item<double>()) / std::max(1, env_.info().num_agents());
     live = live * (1.0 - done);
@@ -75,6 +76,8 @@ UpdateStats Reinforce::Update() {
     goal_ = CurrentGoal();
   }
   const int T = static_cast<int>(rewards.size());
+  stats.bonus /= std::max(1, T);  // StepBonus summed the per-step means
+  UpdateBonus(&stats);
 
   // 2. Discounted returns of the modified rewards.
   t0 = Clock::now();

@@ -138,6 +138,30 @@ torch::Tensor Trainer::Noise(int64_t rows) {
   return at::normal(0.0, 1.0, {rows, policy_->z_dim()}, gen_);
 }
 
+torch::Tensor Trainer::StepBonus(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& reward,
+                                 const torch::Tensor& mask, int T, UpdateStats* stats) {
+  Transition step;
+  step.obs = obs, step.goal = goal, step.discrete = io_.DiscreteActions(), step.box = io_.ContinuousActions();
+  step.next_obs = io_.NextObs(), step.done = io_.Done();
+  auto b = bonus_->Reward(step).to(torch::kFloat32).contiguous();
+  INFOBOT_CHECK(b.dim() == 1 && b.size(0) == io_.rows());
+  CheckFinite(b.sum(), "the exploration bonus");
+  const auto counted = mask.defined() ? b * mask : b;
+  stats->bonus += counted.mean().item<double>() / T;
+  bonus_abs_ += counted.abs().sum().item<double>();
+  reward_abs_ += (mask.defined() ? reward * mask : reward).abs().sum().item<double>();
+  return b;
+}
+
+void Trainer::UpdateBonus(UpdateStats* stats) {
+  if (!bonus_) return;
+  bonus_->Update();
+  const double total = bonus_abs_ + reward_abs_;
+  stats->filter_stats.emplace_back("bonus_share", total > 0 ? bonus_abs_ / total : 0.0);
+  for (auto& kv : bonus_->Stats()) stats->filter_stats.push_back(std::move(kv));
+  bonus_abs_ = 0, reward_abs_ = 0;
+}
+
 UpdateStats Trainer::Finish(UpdateStats s) {
   if (goal_provider_)
     for (const auto& kv : goal_provider_->Stats(env_steps_)) s.filter_stats.push_back(kv);

@@ -90,6 +90,14 @@ class Trainer : public Agent {
   torch::Tensor CurrentFinalGoal();
   // Adds the current observations to the provider's buffer and refreshes it on schedule.
   void BeginUpdate();
+  // The exploration bonus (bonus.h) of the step just taken from `obs` / `goal` (the actions and
+  // the successors read from io_): [N]. `reward` [N] is the reward it is added to and `mask` [N]
+  // (or undefined) the rows that count; both feed the update's statistics (bonus: the mean per
+  // step, over T steps; bonus_share: sum |bonus| / (sum |bonus| + sum |reward|) over the rollout).
+  torch::Tensor StepBonus(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& reward,
+                          const torch::Tensor& mask, int T, UpdateStats* stats);
+  // After the rollout: the bonus's own update, its statistics and bonus_share into `stats`.
+  void UpdateBonus(UpdateStats* stats);
 
   scenarios::VectorEnv& env_;
   EnvTensors io_;
@@ -98,6 +106,7 @@ class Trainer : public Agent {
   std::unique_ptr<torch::optim::Optimizer> optimizer_;
   at::Generator gen_;
   std::shared_ptr<Bonus> bonus_;
+  double bonus_abs_ = 0, reward_abs_ = 0;  // this rollout's sums of |bonus| and |reward| (bonus_share)
   std::shared_ptr<GoalFilter> filter_;
   std::shared_ptr<UpdateExtension> extension_;
   std::vector<std::string> heads_;  // AddHead's names, in the order added (checkpoint metadata)

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "agents/algorithm.h"
+#include "agents/explore/bonus_specs.h"
 #include "scenarios/scenario.h"
 
 namespace infobot::runner {
@@ -51,6 +52,8 @@ std::string CatalogueText(bool names_only) {
     else
       s << a->options.Format("    ") << "\n";
   }
+  s << "Exploration bonuses (\"agent\": {\"bonus\": {\"type\": ..., ...}}; a2c, ppo, reinforce):\n\n";
+  for (const auto& b : agents::BonusSpecs()) s << b.name << " — " << b.doc << "\n" << b.params.Format("    ") << "\n";
   return s.str();
 }
 
@@ -80,6 +83,16 @@ std::string CatalogueMarkdown() {
     if (a->comm_aids) s << " Supports the listener gate, goal prediction, the differentiable channel and signalling.";
     if (a->central_critic) s << " Supports the central critic.";
     s << "\n\n" << MarkdownTable(a->options) << "\n";
+  }
+  s << "## Exploration bonuses\n\n"
+    << "An experiment adds one as `\"agent\": {\"bonus\": {\"type\": ..., ...}}` (a2c, ppo and reinforce): the\n"
+    << "other keys are the type's table. Each bonus also reports `bonus` (its mean per step) and `bonus_share`\n"
+    << "(its share of the absolute reward) per update, beside its own statistics; see\n"
+    << "[algorithms.md](algorithms.md#exploration-bonuses).\n\n";
+  for (const auto& b : agents::BonusSpecs()) {
+    s << "### `" << b.name << "`\n\n" << b.doc << ". Statistics: ";
+    for (size_t i = 0; i < b.stats.size(); ++i) s << (i ? ", " : "") << "`" << b.stats[i] << "`";
+    s << ".\n\n" << MarkdownTable(b.params) << "\n";
   }
   std::string out = s.str();
   out.pop_back();  // one newline at the end of the file

@@ -5,8 +5,7 @@
 
 #include "agents/algorithm.h"
 #include "agents/env_tensors.h"
-#include "agents/explore/count.h"
-#include "agents/explore/infobot.h"
+#include "agents/explore/make_bonus.h"
 #include "agents/trainer.h"
 #include "agents/trainer_registry.h"
 #include "comm/gate.h"
@@ -39,10 +38,9 @@ std::unique_ptr<agents::Agent> MakeRunAgent(const Experiment& e, uint64_t seed, 
   const auto& c = e.agent.comm;
   if (c.mode == "gate") t->SetGoalFilter(std::make_shared<comm::MessageGate>(MessageBlocks(e.scenario), c.tau));
   t->SetExtension(comm::CommLosses::Make(*t, c));  // signalling, the differentiable channel, goal prediction
-  const auto& b = e.agent.bonus;
-  if (b.type == "count") t->SetBonus(std::make_shared<agents::CountBonus>(b.beta));
-  if (b.type == "infobot")  // the frozen network reads what this policy reads (with agent.goal: a state as the goal)
-    t->SetBonus(agents::InfoBotBonus::FromCheckpoint(b.checkpoint, t->policy()->shape(), b.beta));
+  // An infobot bonus's frozen network reads what this policy reads (with agent.goal: a state as the goal).
+  const int64_t rows = static_cast<int64_t>(env.num_envs()) * env.info().num_agents();
+  if (auto bonus = agents::MakeBonus(e.agent.bonus, t->policy()->shape(), rows, seed)) t->SetBonus(bonus);
   return agent;
 }
 

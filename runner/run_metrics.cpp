@@ -1,6 +1,7 @@
 // runner/run_metrics.cpp — see run_metrics.h.
 #include "runner/run_metrics.h"
 
+#include "agents/explore/bonus_specs.h"
 #include "runner/run_agent.h"
 
 namespace infobot::runner {
@@ -44,6 +45,10 @@ RunMetrics::RunMetrics(const Experiment& e) {
   if (e.agent.comm.predict_goal > 0) named.insert(named.end(), {"goal_prediction", "goal_accuracy"});
   if (e.agent.algorithm == "sac") named.push_back("alpha");  // the learned temperature
   if (e.agent.goal.enabled()) named.insert(named.end(), {"goal_value", "goal_age"});  // the value-buffer goal
+  if (const auto* b = agents::FindBonusSpec(e.agent.bonus.type)) {  // the bonus's share and its own statistics
+    named.push_back("bonus_share");
+    named.insert(named.end(), b->stats.begin(), b->stats.end());
+  }
   for (const auto& n : named)
     Declare<UpdateReport>(&update_, n, [n](const UpdateReport& s) { return Named(s.stats.filter_stats, n); });
 

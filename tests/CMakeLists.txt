@@ -48,6 +48,7 @@ add_executable(infobot_agents_tests
   agents/reinforce_test.cpp
   agents/decision_state_test.cpp
   agents/trainer_test.cpp
+  agents/bonus_test.cpp
   agents/checkpoint_test.cpp
   agents/algorithm_test.cpp
   agents/goal_provider_test.cpp

@@ -1,5 +1,6 @@
 // agents/explore/count.h — the count-based bonus beta / sqrt(c(s)) (Strehl & Littman; the paper's
-// count-based baseline), c(s) counting visits of the exact observation.
+// count-based baseline), c(s) counting visits of the observation's key (visit_counts.h: exact, or
+// SimHash for large state spaces) the action was taken from.
 #pragma once
 
 #include "agents/explore/bonus.h"
@@ -9,9 +10,12 @@ namespace infobot::agents {
 
 class CountBonus : public Bonus {
  public:
-  explicit CountBonus(double beta) : beta_(beta) {}
+  explicit CountBonus(double beta, VisitCounts counts = {}) : beta_(beta), counts_(std::move(counts)) {}
   std::string name() const override { return "count"; }
-  torch::Tensor Reward(const torch::Tensor& obs, const torch::Tensor& goal) override;
+  torch::Tensor Reward(const Transition& step) override { return beta_ * counts_.InverseSqrtAndCount(step.obs); }
+  std::vector<std::pair<std::string, double>> Stats() const override {
+    return {{"bonus_states", static_cast<double>(counts_.size())}};
+  }
   void Save(torch::serialize::OutputArchive& archive) const override { counts_.Save(archive); }
   void Load(torch::serialize::InputArchive& archive) override { counts_.Load(archive); }
   const VisitCounts& counts() const { return counts_; }

@@ -6,8 +6,7 @@
 
 namespace infobot::agents {
 
-std::shared_ptr<InfoBotBonus> InfoBotBonus::FromCheckpoint(const std::string& path, const NetworkShape& shape,
-                                                           double beta) {
+Policy InfoBotBonus::FrozenEncoder(const std::string& path, const NetworkShape& shape) {
   torch::serialize::InputArchive archive;
   const Json meta = OpenCheckpoint(path, "encoder checkpoint", &archive);
   if (!meta.contains("network") || !meta.contains("shape"))
@@ -24,15 +23,27 @@ std::shared_ptr<InfoBotBonus> InfoBotBonus::FromCheckpoint(const std::string& pa
   ReadEntries("encoder checkpoint " + path, [&] { LoadModule(archive, "policy", *frozen, "encoder checkpoint " + path); });
   frozen->eval();
   for (auto& p : frozen->parameters()) p.set_requires_grad(false);
-  return std::make_shared<InfoBotBonus>(frozen, beta);
+  return frozen;
 }
 
-torch::Tensor InfoBotBonus::Reward(const torch::Tensor& obs, const torch::Tensor& goal) {
+torch::Tensor InfoBotBonus::Reward(const Transition& step) {
   torch::NoGradGuard no_grad;
   torch::Tensor hidden;
-  if (frozen_->recurrent()) hidden = torch::zeros({obs.size(0), frozen_->hidden_size()});
-  const auto out = frozen_->forward(obs, goal, hidden, torch::Tensor());
-  return beta_ * out.kl * counts_.InverseSqrtAndCount(obs);
+  if (frozen_->recurrent()) hidden = torch::zeros({step.obs.size(0), frozen_->hidden_size()});
+  const auto kl = frozen_->forward(step.obs, step.goal, hidden, torch::Tensor()).kl;
+  kl_sum_ += kl.sum().item<double>();
+  kl_rows_ += kl.size(0);
+  if (!use_counts_) return beta_ * kl;
+  return beta_ * kl * counts_.InverseSqrtAndCount(step.obs);
+}
+
+void InfoBotBonus::Update() {
+  last_kl_ = kl_rows_ ? kl_sum_ / static_cast<double>(kl_rows_) : 0.0;
+  kl_sum_ = 0, kl_rows_ = 0;
+}
+
+std::vector<std::pair<std::string, double>> InfoBotBonus::Stats() const {
+  return {{"bonus_states", static_cast<double>(counts_.size())}, {"bonus_kl", last_kl_}};
 }
 
 }  // namespace infobot::agents

@@ -12,6 +12,14 @@
 
 namespace infobot::agents {
 
+namespace {
+std::string ShapeText(const torch::Tensor& t) {
+  std::string s = "[";
+  for (int64_t d = 0; d < t.dim(); ++d) s += (d ? ", " : "") + std::to_string(t.size(d));
+  return s + "]";
+}
+}  // namespace
+
 uint64_t HashRow(const float* data, int64_t n) {
   uint64_t h = 0xcbf29ce484222325ull;
   const auto* p = reinterpret_cast<const unsigned char*>(data);
@@ -19,13 +27,43 @@ uint64_t HashRow(const float* data, int64_t n) {
   return h;
 }
 
-torch::Tensor VisitCounts::InverseSqrtAndCount(const torch::Tensor& obs) {
+VisitCounts VisitCounts::SimHash(int64_t dim, int bits, uint64_t seed) {
+  INFOBOT_CHECK(bits >= 1 && bits <= 64 && dim >= 1);
+  VisitCounts v;
+  auto gen = at::make_generator<at::CPUGeneratorImpl>(seed);
+  v.projection_ = torch::randn({bits, dim}, gen);
+  return v;
+}
+
+std::vector<uint64_t> VisitCounts::Keys(const torch::Tensor& obs) const {
   const auto flat = obs.flatten(1).to(torch::kFloat32).contiguous();
   const int64_t N = flat.size(0), D = flat.size(1);
+  std::vector<uint64_t> keys(static_cast<size_t>(N));
+  if (!simhash()) {
+    for (int64_t i = 0; i < N; ++i) keys[i] = HashRow(flat.data_ptr<float>() + i * D, D);
+    return keys;
+  }
+  if (D != projection_.size(1))
+    throw RuntimeError("SimHash keys: observations of " + std::to_string(D) + " values, the projection was drawn for " +
+                       std::to_string(projection_.size(1)));
+  const auto proj = torch::matmul(flat, projection_.t()).contiguous();  // [N, bits]
+  const int64_t bits = projection_.size(0);
+  for (int64_t i = 0; i < N; ++i) {
+    uint64_t k = 0;
+    for (int64_t b = 0; b < bits; ++b)
+      if (proj.data_ptr<float>()[i * bits + b] > 0) k |= uint64_t{1} << b;
+    keys[i] = k;
+  }
+  return keys;
+}
+
+torch::Tensor VisitCounts::InverseSqrtAndCount(const torch::Tensor& obs) {
+  const auto keys = Keys(obs);
+  const int64_t N = static_cast<int64_t>(keys.size());
   auto out = torch::empty({N});
   float* o = out.data_ptr<float>();
   for (int64_t i = 0; i < N; ++i) {
-    int64_t& c = counts_.try_emplace(HashRow(flat.data_ptr<float>() + i * D, D), 1).first->second;
+    int64_t& c = counts_.try_emplace(keys[i], 1).first->second;
     o[i] = static_cast<float>(1.0 / std::sqrt(static_cast<double>(c)));
     ++c;
   }
@@ -45,6 +83,7 @@ void VisitCounts::Save(torch::serialize::OutputArchive& archive) const {
   }
   archive.write("keys", keys);
   archive.write("counts", counts);
+  if (simhash()) archive.write("projection", projection_);
 }
 
 void VisitCounts::Load(torch::serialize::InputArchive& archive) {
@@ -57,6 +96,20 @@ void VisitCounts::Load(torch::serialize::InputArchive& archive) {
       counts.scalar_type() != torch::kInt64)
     throw RuntimeError("the bonus's visit counts in the checkpoint are malformed (keys " +
                        std::to_string(keys.numel()) + ", counts " + std::to_string(counts.numel()) + ")");
+  if (simhash()) {
+    torch::Tensor projection;
+    if (!archive.try_read("projection", projection))
+      throw RuntimeError("the bonus's state in the checkpoint has exact visit counts; this run counts SimHash keys");
+    CheckInStorage(projection, "the bonus's SimHash projection");
+    if (projection.sizes() != projection_.sizes() || projection.scalar_type() != torch::kFloat32)
+      throw RuntimeError("the bonus's SimHash projection in the checkpoint is " + ShapeText(projection) +
+                         "; this run's is " + ShapeText(projection_) + " (another \"bits\" or observation size)");
+    projection_ = projection.contiguous().clone();
+  } else {
+    torch::Tensor projection;
+    if (archive.try_read("projection", projection))
+      throw RuntimeError("the bonus's state in the checkpoint counts SimHash keys; this run counts exact observations");
+  }
   counts_.clear();
   for (int64_t i = 0; i < keys.numel(); ++i) {
     const int64_t c = counts.data_ptr<int64_t>()[i];

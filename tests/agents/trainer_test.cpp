@@ -9,7 +9,6 @@
 
 #include "agents/a2c.h"
 #include "agents/explore/count.h"
-#include "agents/explore/infobot.h"
 #include "agents/ppo.h"
 #include "agents/evaluate.h"
 #include "core/error.h"
@@ -190,34 +189,6 @@ TEST_CASE("the learned prior lowers the KL bound relative to N(0, I) on the same
   const double kl_learned = b->forward(h, g, torch::Tensor()).kl.mean().item<double>();
   INFO("KL to N(0, I): " << kl_normal << ", to the learned prior: " << kl_learned);
   CHECK(kl_learned < 0.7 * kl_normal);
-}
-
-TEST_CASE("count bonus: beta / sqrt(c), c starting at 1 and counting each visit", "[bonus]") {
-  CountBonus bonus(0.5);
-  const auto a = torch::tensor({{1.f, 0.f}}), b = torch::tensor({{0.f, 1.f}});
-  const auto g = torch::zeros({1, 0});
-  CHECK(bonus.Reward(a, g).item<float>() == Approx(0.5));
-  CHECK(bonus.Reward(a, g).item<float>() == Approx(0.5 / std::sqrt(2.0)));
-  CHECK(bonus.Reward(b, g).item<float>() == Approx(0.5));
-  CHECK(bonus.Reward(a, g).item<float>() == Approx(0.5 / std::sqrt(3.0)));
-}
-
-TEST_CASE("InfoBot bonus: a frozen encoder from a checkpoint, KL / sqrt(c)", "[bonus][checkpoint]") {
-  const std::string path = Tmp("encoder.pt");
-  Setup a(12);
-  Losses(*a.a2c, 5);
-  a.a2c->SaveCheckpoint(path);
-  auto bonus = InfoBotBonus::FromCheckpoint(path, testing::ShapeOf(a.env), 2.0);
-  agents::EnvTensors io(a.env);
-  const auto obs = io.Obs().slice(0, 0, 1), goal = io.Goal().slice(0, 0, 1);
-  torch::NoGradGuard no_grad;
-  const double kl = a.policy->forward(obs, goal, torch::Tensor(), torch::Tensor()).kl.item<double>();
-  CHECK(bonus->Reward(obs, goal).item<double>() == Approx(2.0 * kl));
-  CHECK(bonus->Reward(obs, goal).item<double>() == Approx(2.0 * kl / std::sqrt(2.0)));
-  NetworkShape other = testing::ShapeOf(a.env);
-  other.goal_dim = 3;
-  CHECK_THROWS_WITH(InfoBotBonus::FromCheckpoint(path, other, 1.0), Catch::Contains("was trained on observations/goals"));
-  std::remove(path.c_str());
 }
 
 TEST_CASE("evaluation refuses a policy with non-finite parameters by name, greedy or sampling", "[trainer][evaluate]") {
