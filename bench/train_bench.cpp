@@ -2,10 +2,12 @@
 // 3x128, bottleneck z 16), 16 envs, 5-step rollouts, one LibTorch/OpenBLAS thread.
 // Prints env-steps/s, updates/s and the split of an update into environment, forward (rollout
 // inference, returns, loss) and backward + optimiser.
-//   build/infobot_bench_train [--no-fast] [--matmul NAME] [--network JSON] [scenario] [updates] [scenario params as JSON]
+//   build/infobot_bench_train [--no-fast] [--matmul NAME] [--network JSON] [--bonus JSON] [scenario] [updates] [scenario params as JSON]
 // --network: agent.network as an experiment file writes it (agents/options.h), e.g. MinAtar's network
 // {"body": "cnn", "conv": [{"channels": 16, "kernel": 3}], "actor_hidden": [], "critic_hidden": [],
 // "bottleneck": "none"}; default the paper's network above.
+// --bonus: agent.bonus as an experiment file writes it (agents/explore/bonus_specs.cpp), e.g.
+// {"type": "icm"}: the exploration bonus's cost (its part of "forward" in the split).
 // --no-fast: A2C's autograd backend (rollouts through forward(), the update through autograd)
 // instead of its kernel backend (agents/kernels/, agents/a2c_kernels.cpp). --matmul: the kernels'
 // matrix-product backend (agent.matmul: libxsmm, openblas, blis, eigen; default libxsmm).
@@ -19,6 +21,7 @@
 #include <string>
 
 #include "agents/a2c.h"
+#include "agents/explore/make_bonus.h"
 #include "agents/threads.h"
 #include "scenarios/vector_env.h"
 
@@ -29,6 +32,7 @@ int main(int argc, char** argv) {
   bool kernels = true;
   agents::kernels::Matmul matmul = agents::kernels::kDefaultMatmul;
   agents::NetworkOptions network;
+  agents::BonusOptions bonus;
   while (argc > 1 && std::string(argv[1]).rfind("--", 0) == 0) {
     const std::string flag = argv[1];
     if (flag == "--no-fast") {
@@ -38,6 +42,15 @@ int main(int argc, char** argv) {
         matmul = agents::kernels::ParseMatmul(argv[2]);
       } catch (const std::exception& e) {
         std::fprintf(stderr, "infobot_bench_train: --matmul: %s\n", e.what());
+        return 2;
+      }
+      --argc;
+      ++argv;
+    } else if (flag == "--bonus" && argc > 2) {
+      try {
+        bonus = agents::AgentConfig::FromJson(Json{{"bonus", Json::parse(argv[2])}}, "--bonus").bonus;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "infobot_bench_train: --bonus: %s\n", e.what());
         return 2;
       }
       --argc;
@@ -52,7 +65,7 @@ int main(int argc, char** argv) {
       --argc;
       ++argv;
     } else {
-      std::fprintf(stderr, "usage: infobot_bench_train [--no-fast] [--matmul NAME] [--network JSON] [scenario] [updates] [params]\n");
+      std::fprintf(stderr, "usage: infobot_bench_train [--no-fast] [--matmul NAME] [--network JSON] [--bonus JSON] [scenario] [updates] [params]\n");
       return 2;
     }
     --argc;
@@ -67,6 +80,7 @@ int main(int argc, char** argv) {
     agents::Policy policy(agents::EnvTensors(env).shape(), network, kernels, matmul);
     agents::A2COptions o;
     agents::A2C a2c(env, policy, o);
+    if (auto b = agents::MakeBonus(bonus, policy->shape(), env.num_envs() * env.info().num_agents(), 0)) a2c.SetBonus(b);
     for (int u = 0; u < 50; ++u) a2c.Update();  // warm-up
     double env_s = 0, fwd_s = 0, bwd_s = 0;
     const auto t0 = std::chrono::steady_clock::now();
@@ -79,8 +93,8 @@ int main(int argc, char** argv) {
     }
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double steps = static_cast<double>(a2c.env_steps() - steps0);
-    std::printf("a2c %s %s: 16 envs x 5 steps, %d updates in %.2f s\n", name.c_str(), s->params().ToJson().dump().c_str(),
-                updates, total);
+    std::printf("a2c %s %s: 16 envs x 5 steps, %d updates in %.2f s, bonus %s\n", name.c_str(),
+                s->params().ToJson().dump().c_str(), updates, total, bonus.type.c_str());
     using CoreName = const char* (*)();
     auto core = reinterpret_cast<CoreName>(dlsym(RTLD_DEFAULT, "openblas_get_corename"));
     std::printf("  path %s, LibTorch's BLAS core %s\n", a2c.UsesKernels() ? "kernels" : "autograd",

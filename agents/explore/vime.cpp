@@ -99,11 +99,13 @@ torch::Tensor VimeBonus::Reward(const Transition& step) {
   const auto x = Inputs(step), target = step.next_obs.flatten(1).to(torch::kFloat32);
   const auto gains = Gains(x, target, DrawNoise()).contiguous();
   const int64_t N = x.size(0);
-  for (int64_t i = 0; i < N; ++i) {  // into the pool (a ring)
-    pool_in_[pool_next_].copy_(x[i]);
-    pool_out_[pool_next_].copy_(target[i]);
-    pool_next_ = (pool_next_ + 1) % options_.pool;
-    pool_size_ = std::min(pool_size_ + 1, options_.pool);
+  {  // into the pool (a ring; of a batch larger than the pool, its last rows)
+    const int64_t P = options_.pool, keep = std::min(N, P);
+    const auto rows = (torch::arange(keep, torch::kInt64) + pool_next_) % P;
+    pool_in_.index_copy_(0, rows, x.narrow(0, N - keep, keep));
+    pool_out_.index_copy_(0, rows, target.narrow(0, N - keep, keep));
+    pool_next_ = (pool_next_ + keep) % P;
+    pool_size_ = std::min(pool_size_ + keep, P);
   }
   since_train_ += N;
   const float* g = gains.data_ptr<float>();

@@ -105,6 +105,35 @@ PY
 )
 [ $rc = 0 ] && [ "$same" = same ] && ok resume-after-sigkill-bonus || bad "resume-after-sigkill-bonus ($same)" b1.err b3.out b3.err
 
+# 3b'. The learned bonuses: their networks, optimiser, running statistics, generator and (vime) replay
+# pool are in the checkpoint, so a killed and resumed run ends as an uninterrupted one.
+for b in icm rnd vime; do
+  learned=(--variant infobot --seeds 1 --set agent.bonus.type=$b --set budget.env_steps=40000 --set evaluation.every=0)
+  [ $b = vime ] && learned+=(--set agent.bonus.train_every=2000 --set agent.bonus.train_steps=20)
+  "$bin" run exp.json "${learned[@]}" --out ${b}_full >${b}1.out 2>${b}1.err
+  setsid "$bin" run exp.json "${learned[@]}" --out ${b}_killed >${b}2.out 2>${b}2.err &
+  pid=$!
+  for _ in $(seq 1 300); do
+    [ -f ${b}_killed/cli_run/infobot/seed-0/checkpoints/latest.json ] && break
+    sleep 0.05
+  done
+  kill -9 -- -"$(ps -o pgid= -p $pid | tr -d ' ')" 2>/dev/null
+  wait $pid 2>/dev/null
+  grep -q '"complete"' ${b}_killed/cli_run/infobot/seed-0/summary.json 2>/dev/null &&
+    echo "note: the $b run finished before it could be killed; its resume check is vacuous"
+  "$bin" run exp.json "${learned[@]}" --out ${b}_killed --resume >${b}3.out 2>${b}3.err; rc=$?
+  same=$($py - "$b" <<'PY'
+import json, sys
+b = sys.argv[1]
+x = json.load(open(b + "_full/cli_run/infobot/seed-0/summary.json"))
+y = json.load(open(b + "_killed/cli_run/infobot/seed-0/summary.json"))
+ok = x["final"] == y["final"] and y["status"] == "complete" and x["final"].get("bonus", 0) > 0
+print("same" if ok else "differ: %s vs %s" % (x["final"], y["final"]))
+PY
+)
+  [ $rc = 0 ] && [ "$same" = same ] && ok resume-after-sigkill-$b || bad "resume-after-sigkill-$b ($same)" ${b}1.err ${b}3.out ${b}3.err
+done
+
 # 3c. The same for SAC: its checkpoint holds the replay buffer, the targets and the temperature,
 # so a run killed after its first checkpoint and resumed ends with an uninterrupted run's metrics.
 cat >sac.json <<'JSON'
