@@ -4,6 +4,8 @@
 add_library(infobot_runner STATIC
   catalogue.cpp
   experiment.cpp
+  plan.cpp
+  sweep.cpp
   render_run.cpp
   heatmap.cpp
   run_files.cpp

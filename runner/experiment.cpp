@@ -8,8 +8,6 @@
 
 namespace infobot::runner {
 
-namespace {
-
 void CheckName(const std::string& name, const std::string& path) {
   if (name.empty()) throw ConfigError(path, "must not be empty");
   for (char c : name) {
@@ -20,6 +18,8 @@ void CheckName(const std::string& name, const std::string& path) {
   }
   if (name == "." || name == "..") throw ConfigError(path, "\"" + name + "\" is not a usable folder name");
 }
+
+namespace {
 
 std::vector<uint64_t> ReadSeeds(const Json& v, const std::string& path) {
   std::vector<uint64_t> seeds;
@@ -51,6 +51,42 @@ Reference ReadReference(const Json& v, const std::string& path) {
   ref.source = r.RequiredString("source");
   r.Finish();
   return ref;
+}
+
+// "compare": pairs of two distinct variant names, each pair once. Whether the names are the
+// experiment's variants is LoadPlan's check: a run's config holds only its own variant.
+std::vector<std::pair<std::string, std::string>> ReadCompare(const Json& v, const std::string& path) {
+  if (!v.is_array())
+    throw ConfigError(path, "expected a list of variant pairs ([[\"infobot\", \"baseline\"]]), got " + DescribeValue(v));
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (size_t i = 0; i < v.size(); ++i) {
+    const std::string at = JoinPath(path, i);
+    const Json& p = v[i];
+    if (!p.is_array() || p.size() != 2 || !p[0].is_string() || !p[1].is_string())
+      throw ConfigError(at, "expected a pair of variant names ([\"infobot\", \"baseline\"]), got " + DescribeValue(p));
+    const std::string a = p[0].get<std::string>(), b = p[1].get<std::string>();
+    CheckName(a, JoinPath(at, size_t{0}));
+    CheckName(b, JoinPath(at, size_t{1}));
+    if (a == b) throw ConfigError(at, "compares \"" + a + "\" with itself; name two different variants");
+    for (size_t j = 0; j < pairs.size(); ++j)
+      if ((pairs[j].first == a && pairs[j].second == b) || (pairs[j].first == b && pairs[j].second == a))
+        throw ConfigError(at, "compares the same two variants as " + JoinPath(path, j));
+    pairs.emplace_back(a, b);
+  }
+  return pairs;
+}
+
+// "sweep_point": what LoadPlan records in each point of a sweep (its base variant and values).
+void ReadSweepPoint(const Json& v, Experiment* e) {
+  ObjectReader r(v, "/sweep_point");
+  e->sweep_base = r.RequiredString("base");
+  CheckName(e->sweep_base, r.PathOf("base"));
+  const Json& values = r.Required("values");
+  if (!values.is_object() || values.empty())
+    throw ConfigError(r.PathOf("values"), "expected the point's values by sweep key ({\"agent.options.lr\": 0.001}), got " +
+                                              DescribeValue(values));
+  e->sweep_values = values;
+  r.Finish();
 }
 
 // The scenario of one evaluation entry: {"params": {...}} merged onto the training scenario's
@@ -157,6 +193,12 @@ Json Resolved(const Experiment& e) {
   Json refs = Json::array();
   for (const auto& r : e.references) refs.push_back({{"metric", r.metric}, {"value", r.value}, {"source", r.source}});
   j["reference"] = refs;
+  if (!e.compare.empty()) {
+    Json pairs = Json::array();
+    for (const auto& [a, b] : e.compare) pairs.push_back({a, b});
+    j["compare"] = pairs;
+  }
+  if (!e.sweep_base.empty()) j["sweep_point"] = {{"base", e.sweep_base}, {"values", e.sweep_values}};
   return j;
 }
 
@@ -209,8 +251,12 @@ Experiment LoadExperiment(const Json& doc) {
       e.references.push_back(ReadReference(*ref, "/reference"));
     }
   }
+  if (const Json* cmp = top.Optional("compare")) e.compare = ReadCompare(*cmp, "/compare");
+  if (const Json* point = top.Optional("sweep_point")) ReadSweepPoint(*point, &e);
   if (top.Has("variants"))
     throw ConfigError("/variants", "variants are expanded by `infobot run` (LoadPlan); a single run's config has none");
+  if (top.Has("sweep"))
+    throw ConfigError("/sweep", "sweeps are expanded into variants by `infobot run` (LoadPlan); a single run's config has none");
   top.Finish();
   e.resolved = Resolved(e);
   return e;
@@ -226,140 +272,6 @@ Experiment LoadExperimentFile(const std::string& file) {
     return LoadExperiment(doc);
   } catch (const ConfigError& e) {
     // Prefix the file so the one-line message says where to look.
-    throw ConfigError(file + ":" + (e.path().empty() ? std::string("(document root)") : e.path()), e.detail());
-  }
-}
-
-void ApplySet(Json& doc, const std::string& assignment) {
-  const size_t eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw ConfigError("--set", "expected path=value (e.g. agent.options.lr=0.001), got '" + assignment + "'");
-  const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
-  std::vector<std::string> keys;
-  std::string cur;
-  const char sep = path[0] == '/' ? '/' : '.';
-  for (size_t i = path[0] == '/' ? 1 : 0; i <= path.size(); ++i) {
-    if (i == path.size() || path[i] == sep) {
-      if (cur.empty()) throw ConfigError("--set " + path, "has an empty key");
-      keys.push_back(cur);
-      cur.clear();
-    } else if (sep == '/' && path[i] == '~') {  // a JSON pointer: ~1 is '/', ~0 is '~' (RFC 6901)
-      if (i + 1 >= path.size() || (path[i + 1] != '0' && path[i + 1] != '1'))
-        throw ConfigError("--set " + path, "'~' must be followed by 0 ('~') or 1 ('/') in a JSON pointer");
-      cur += path[++i] == '1' ? '/' : '~';
-    } else {
-      cur += path[i];
-    }
-  }
-  Json value;
-  try {
-    value = Json::parse(text);
-  } catch (const Json::exception&) {
-    value = text;  // a bare word (or a number beyond double's range): a string, checked by type later
-  }
-  Json* node = &doc;
-  for (size_t k = 0; k < keys.size(); ++k) {
-    if (!node->is_object())
-      throw ConfigError("--set " + path, "'" + keys[k - 1] + "' is " + DescribeValue(*node) + ", not an object");
-    if (k + 1 == keys.size()) {
-      (*node)[keys[k]] = value;
-    } else {
-      if (!node->contains(keys[k])) (*node)[keys[k]] = Json::object();
-      node = &(*node)[keys[k]];
-    }
-  }
-}
-
-Plan LoadPlan(const Json& input, const PlanOptions& o) {
-  Json doc = input;
-  if (!doc.is_object()) throw ConfigError("", "expected a JSON object, got " + DescribeValue(doc));
-  for (const std::string& s : o.set) ApplySet(doc, s);
-  Json variants = Json::object();
-  if (doc.contains("variants")) {
-    variants = doc["variants"];
-    doc.erase("variants");
-    if (!variants.is_object() || variants.empty())
-      throw ConfigError("/variants", "expected an object of named merge patches ({\"baseline\": {...}}), got " +
-                                         DescribeValue(variants));
-  }
-  if (variants.empty()) variants[doc.contains("variant") && doc["variant"].is_string() ? doc["variant"].get<std::string>()
-                                                                                       : std::string("default")] = Json::object();
-  for (const std::string& v : o.variants)
-    if (!variants.contains(v)) {
-      std::vector<std::string> names;
-      for (auto it = variants.begin(); it != variants.end(); ++it) names.push_back(it.key());
-      const std::string near = ClosestMatch(v, names);
-      throw ConfigError("--variant", "no variant \"" + v + "\"" + (near.empty() ? "" : "; did you mean \"" + near + "\"?") +
-                                         " (variants: " + JoinQuoted(names) + ")");
-    }
-  Plan plan;
-  for (auto it = variants.begin(); it != variants.end(); ++it) {
-    const std::string vpath = JoinPath("/variants", it.key());
-    CheckName(it.key(), vpath);
-    if (!o.variants.empty() && std::find(o.variants.begin(), o.variants.end(), it.key()) == o.variants.end()) continue;
-    if (!it.value().is_object()) throw ConfigError(vpath, "expected a JSON object (a merge patch), got " + DescribeValue(it.value()));
-    Json merged = doc;
-    merged.merge_patch(it.value());
-    merged["variant"] = it.key();
-    if (o.seeds > 0) merged["seeds"] = o.seeds;
-    try {
-      plan.variants.push_back(LoadExperiment(merged));
-    } catch (const ConfigError& e) {
-      // Report an error in the variant's own keys where the user wrote them.
-      bool in_patch = false;
-      if (!e.path().empty() && e.path()[0] == '/') {
-        try {
-          in_patch = it.value().contains(Json::json_pointer(e.path()));
-        } catch (const std::exception&) {
-        }
-      }
-      if (in_patch) throw ConfigError(vpath + e.path(), e.detail());
-      throw;
-    }
-  }
-  plan.name = plan.variants.front().name;
-  return plan;
-}
-
-namespace {
-// The JSON merge patch (RFC 7386) that turns `from` into `to`: changed keys, nested objects as
-// patches, removed keys as null.
-Json MergePatchFrom(const Json& from, const Json& to) {
-  if (!from.is_object() || !to.is_object()) return to;
-  Json patch = Json::object();
-  for (auto it = from.begin(); it != from.end(); ++it)
-    if (!to.contains(it.key())) patch[it.key()] = nullptr;
-  for (auto it = to.begin(); it != to.end(); ++it) {
-    if (!from.contains(it.key()))
-      patch[it.key()] = it.value();
-    else if (from[it.key()] != it.value())
-      patch[it.key()] = from[it.key()].is_object() && it.value().is_object() ? MergePatchFrom(from[it.key()], it.value())
-                                                                             : it.value();
-  }
-  return patch;
-}
-}  // namespace
-
-Json PlanToJson(const Plan& plan) {
-  if (plan.variants.size() == 1) return plan.variants[0].resolved;
-  auto base_of = [](const Experiment& e) {
-    Json j = e.resolved;
-    j.erase("variant");
-    return j;
-  };
-  Json doc = base_of(plan.variants.front());
-  Json variants = Json::object();
-  for (const Experiment& e : plan.variants) variants[e.variant] = MergePatchFrom(doc, base_of(e));
-  doc["variants"] = variants;
-  return doc;
-}
-
-Plan LoadPlanFile(const std::string& file, const PlanOptions& options) {
-  const Json doc = LoadJsonFile(file);
-  try {
-    return LoadPlan(doc, options);
-  } catch (const ConfigError& e) {
-    if (!e.path().empty() && e.path().rfind("--", 0) == 0) throw;  // a command-line option, not the file
     throw ConfigError(file + ":" + (e.path().empty() ? std::string("(document root)") : e.path()), e.detail());
   }
 }

@@ -25,6 +25,8 @@
 //     "seeds": [0, 1, 2],                      a list of distinct seeds, or a count N (0..N-1)
 //     "output": "runs",                        where runs/<name>/<variant>/seed-<k>/ go
 //     "reference": [{"metric": "eval/test/success", "value": 0.81, "source": "InfoBot Table 2"}],
+//     "sweep": {"agent.options.lr": [7e-4, 3e-4]},   optional; each point its own variant (below)
+//     "compare": [["infobot", "baseline"]],    optional; pairs the report tests (Welch's t)
 //     "variants": {"infobot": {}, "baseline": {"agent": {"network": {"bottleneck": "none"}}}}
 //   }
 //
@@ -34,10 +36,21 @@
 // scenario is built, so cross-parameter rules are checked too) before anything runs; an error in
 // a variant's own keys is reported at its path in the file (/variants/<name>/...). Each run's
 // resolved config (every default filled in, "variant" and one seed) is itself a valid input.
+//
+// "sweep" maps paths (the --set syntax: "a.b.c" or "/a/b/c") to non-empty lists of numbers,
+// booleans or plain strings. It is read from each variant after its patch (so a variant may add
+// keys, or drop the sweep with "sweep": null) and crossed: every combination is its own variant,
+// named <variant>.<last key>-<value> per key, the keys' paths sorted ("icm.beta-0.01.lr-0.0003",
+// numbers in their shortest exact form). A point's resolved config has no "sweep"; it records
+// "sweep_point": {"base": <variant>, "values": {<key>: <value>}} instead (runner/sweep.h).
+// "compare" lists pairs of variant names, or of swept variants' names (the base: the point with
+// the best mean, per metric); LoadPlan checks the names against the file's variants when it has
+// more than one (a run's config.json names the others). The plan's variants are in name order.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "agents/options.h"
@@ -75,13 +88,17 @@ struct Experiment {
   std::vector<uint64_t> seeds{0};
   std::string output = "runs";
   std::vector<Reference> references;
-  Json resolved;  // the fully resolved variant (all seeds)
+  std::vector<std::pair<std::string, std::string>> compare;  // variant (or sweep base) names
+  std::string sweep_base;  // a sweep point: the variant it was expanded from; "" otherwise
+  Json sweep_values;       // a sweep point: {"<key as written>": value, ...}
+  Json resolved;           // the fully resolved variant (all seeds)
 
   bool evaluates() const { return eval_episodes > 0; }
   // The resolved config of one run of this variant: `resolved` with "seeds": [seed].
   Json RunConfig(uint64_t seed) const;
 };
 
+// One variant of one seed list; refuses "variants" and "sweep" (LoadPlan expands those).
 Experiment LoadExperiment(const Json& doc);
 Experiment LoadExperimentFile(const std::string& file);
 Experiment LoadExperimentText(const std::string& text, const std::string& source);
@@ -90,7 +107,7 @@ Experiment LoadExperimentText(const std::string& text, const std::string& source
 // variant filter, then the seed count.
 struct PlanOptions {
   std::vector<std::string> set;       // "path=value": path "a.b.c" or "/a/b/c"; value JSON, else a string
-  std::vector<std::string> variants;  // empty: all
+  std::vector<std::string> variants;  // empty: all; a swept variant's name selects all its points
   int64_t seeds = 0;                  // > 0: seeds 0..N-1
 };
 
@@ -103,11 +120,22 @@ Plan LoadPlan(const Json& doc, const PlanOptions& options = {});
 Plan LoadPlanFile(const std::string& file, const PlanOptions& options = {});
 // The plan as an experiment file that loads back to the same resolved variants: one variant's
 // resolved config; with several, the first variant's as the base and each variant a JSON merge
-// patch (RFC 7386) from it ("infobot validate" prints this).
+// patch (RFC 7386) from it ("infobot validate" prints this). Sweeps come out expanded, one
+// variant per point. A plan cut by PlanOptions::variants keeps "compare" pairs naming the
+// variants left out, which that file then refuses.
 Json PlanToJson(const Plan& plan);
 
 // Applies one "path=value" override to `doc` (creating objects on the way). ConfigError at
 // "--set <path>" when the path crosses a non-object.
 void ApplySet(Json& doc, const std::string& assignment);
+// The keys of a --set path ("a.b.c", or the JSON pointer "/a/b/c" with ~1 and ~0 decoded);
+// ConfigError at `where` for an empty key or a bad '~' escape.
+std::vector<std::string> SplitSetPath(const std::string& path, const std::string& where);
+// Sets doc[keys[0]][keys[1]]... = value, creating objects on the way; ConfigError at `where` when
+// the path crosses a non-object.
+void SetAtKeys(Json& doc, const std::vector<std::string>& keys, const Json& value, const std::string& where);
+
+// Refuses a name that cannot be a folder name (variants, experiments, labels) at `path`.
+void CheckName(const std::string& name, const std::string& path);
 
 }  // namespace infobot::runner

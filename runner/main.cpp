@@ -105,7 +105,7 @@ void AddRunAndTrain(CLI::App& app, Args& a) {
       app.add_subcommand("run", "run an experiment: every variant x seed, in parallel, then the report");
   infobot::runner::LaunchOptions& lo = a.lo;
   run->add_option("FILE", a.run_file, "experiment JSON file")->required();
-  run->add_option("--variant", lo.plan.variants, "run only this variant (repeatable)");
+  run->add_option("--variant", lo.plan.variants, "run only this variant, or every point of a swept one (repeatable)");
   run->add_option("--seeds", lo.plan.seeds, "run seeds 0..N-1 instead of the file's seeds")
       ->check(CLI::Range(int64_t{1}, int64_t{1000}));
   run->add_option("--jobs,-j", lo.jobs, "runs at a time (default: the number of cores)")->check(CLI::Range(1, 256));

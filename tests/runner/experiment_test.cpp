@@ -191,6 +191,25 @@ TEST_CASE("bad experiment files: one clear message each", "[experiment]") {
        "/agent/goal/refresh_every: unknown key (allowed: \"type\", \"buffer\", \"refresh\")"},
       {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"goal": {"type": "high_value"}}})",
        "/agent/goal/type: gridworld/tmaze has its own goal channel (2 values); the value-buffer goal is for scenarios without one"},
+      // a sweep in a single run's config (LoadPlan expands it into variants)
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "sweep": {}})",
+       "/sweep: sweeps are expanded into variants by `infobot run` (LoadPlan); a single run's config has none"},
+      // compare: a list of pairs of two distinct folder names, each pair once
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "compare": {"a": "b"}})",
+       "/compare: expected a list of variant pairs ([[\"infobot\", \"baseline\"]]), got an object"},
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "compare": [["a"]]})",
+       "/compare/0: expected a pair of variant names ([\"infobot\", \"baseline\"]), got an array"},
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "compare": [["a", "b/c"]]})",
+       "/compare/0/1: \"b/c\" is used as a folder name"},
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "compare": [["a", "a"]]})",
+       "/compare/0: compares \"a\" with itself; name two different variants"},
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "compare": [["a", "b"], ["b", "a"]]})",
+       "/compare/1: compares the same two variants as /compare/0"},
+      // sweep_point: what the sweep writes into each of its points
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "sweep_point": {"base": "a"}})",
+       "/sweep_point/values: missing required key \"values\""},
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "sweep_point": {"base": "a", "values": {}}})",
+       "/sweep_point/values: expected the point's values by sweep key"},
   };
   REQUIRE(table.size() >= 15);
   for (size_t i = 0; i < table.size(); ++i) {
@@ -357,4 +376,35 @@ TEST_CASE("an error in a variant names the variant's path", "[experiment]") {
              Catch::StartsWith("/variants/a~1b: \"a/b\" is used as a folder name"));
   CHECK_THAT(PlanError(R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "variants": []})"),
              Catch::StartsWith("/variants: expected an object of named merge patches"));
+}
+
+TEST_CASE("compare: the pairs name the file's variants, and survive into each run's config", "[experiment]") {
+  Json doc = ParseJson(kPlan, "p.json");
+  doc["compare"] = Json::parse(R"([["infobot", "baseline"], ["zero_kl", "no_z"]])");
+  const Plan plan = LoadPlan(doc);
+  for (const auto& e : plan.variants) {
+    INFO(e.variant);
+    CHECK(e.compare == std::vector<std::pair<std::string, std::string>>{{"infobot", "baseline"}, {"zero_kl", "no_z"}});
+    const Json run = e.RunConfig(0);
+    CHECK(run["compare"] == doc["compare"]);  // what the report reads
+    CHECK(LoadExperiment(run).resolved == run);
+    CHECK(LoadPlan(run).variants[0].resolved == run);  // one variant: the other names are not its file's
+  }
+  const Plan back = LoadPlan(PlanToJson(plan));
+  REQUIRE(back.variants.size() == plan.variants.size());
+  for (size_t i = 0; i < plan.variants.size(); ++i) CHECK(back.variants[i].resolved == plan.variants[i].resolved);
+  // Without "compare" the resolved config has no such key (and the report compares nothing).
+  CHECK_FALSE(LoadPlan(ParseJson(kPlan, "p.json")).variants[0].resolved.contains("compare"));
+  // A name that is not a variant: at the pair's path, with the names there are.
+  doc["compare"] = Json::parse(R"([["infobot", "baseline"], ["zero_kl", "basline"]])");
+  CHECK_THAT(PlanError(doc.dump()), Catch::StartsWith("/compare/1: no variant \"basline\"; did you mean \"baseline\"? "
+                                                      "(variants: \"baseline\", \"infobot\", \"no_z\", \"zero_kl\")"));
+  // A variant's own "compare" is reported in the variant; --variant does not hide the others.
+  CHECK_THAT(PlanError(R"({"name": "x", "scenario": {"name": "gridworld/tmaze"},
+      "variants": {"a": {"compare": [["a", "other"]]}, "b": {}}})"),
+             Catch::StartsWith("/variants/a/compare/0: no variant \"other\" (variants: \"a\", \"b\")"));
+  PlanOptions only;
+  only.variants = {"infobot"};
+  doc["compare"] = Json::parse(R"([["infobot", "baseline"]])");
+  CHECK(LoadPlan(doc, only).variants.size() == 1);
 }
