@@ -10,6 +10,7 @@ add_library(infobot_runner STATIC
   heatmap.cpp
   run_files.cpp
   report.cpp
+  compare.cpp
   launcher.cpp
   process.cpp
 )

@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/json_reader.h"
+#include "runner/compare.h"
 #include "runner/run_files.h"
 
 namespace infobot::runner {
@@ -57,6 +58,8 @@ struct Reference {
 struct RunTable {
   std::map<std::string, std::map<std::string, std::vector<double>>> values;  // variant -> metric -> final values
   std::map<std::string, std::vector<Reference>> refs;  // variant -> its first complete run's references
+  std::vector<std::pair<std::string, std::string>> compare;  // every variant's "compare" pairs, each once
+  std::map<std::string, std::string> base_of;          // a sweep point -> the variant it was swept from
   std::vector<std::string> variants, metric_order;     // as first seen
   std::map<std::string, int> complete;                 // complete runs per variant
   int runs = 0;                                        // runs with a summary.json
@@ -71,8 +74,33 @@ std::vector<fs::path> SortedSubfolders(const fs::path& dir, const std::string& p
   return dirs;
 }
 
+// Reads what the report takes from a run's config.json: the references, the "compare" pairs and,
+// for a sweep point, the variant it was swept from. A config that does not hold them as the loader
+// writes them is refused by name.
+void ReadConfig(const fs::path& file, const std::string& variant, RunTable& t) {
+  const Json c = ParseJson(ReadFile(file.string()), file.string());
+  auto& list = t.refs[variant];
+  if (c.contains("reference"))
+    for (const auto& r : c["reference"])
+      list.push_back({r["metric"].get<std::string>(), r["value"].get<double>(), r["source"].get<std::string>()});
+  if (c.contains("compare")) {
+    for (const auto& p : c["compare"]) {
+      if (!p.is_array() || p.size() != 2 || !p[0].is_string() || !p[1].is_string())
+        throw RuntimeError(file.string() + ": \"compare\" holds " + DescribeValue(p) + ", not a pair of variant names");
+      const std::pair<std::string, std::string> pair{p[0].get<std::string>(), p[1].get<std::string>()};
+      if (std::find(t.compare.begin(), t.compare.end(), pair) == t.compare.end()) t.compare.push_back(pair);
+    }
+  }
+  if (c.contains("sweep_point")) {
+    const Json& sp = c["sweep_point"];
+    if (!sp.is_object() || !sp.contains("base") || !sp["base"].is_string())
+      throw RuntimeError(file.string() + ": \"sweep_point\" is " + DescribeValue(sp) + ", not {\"base\": ..., \"values\": ...}");
+    t.base_of[variant] = sp["base"].get<std::string>();
+  }
+}
+
 // Adds one run folder's final values (and, for its variant's first complete run with a
-// config.json, the references declared there) to the table; a run that is not complete goes to
+// config.json, what ReadConfig takes from it) to the table; a run that is not complete goes to
 // `incomplete` with the reason.
 void ReadRun(const fs::path& sdir, const std::string& variant, RunTable& t, std::vector<std::string>& incomplete) {
   const fs::path summary = sdir / "summary.json";
@@ -95,13 +123,7 @@ void ReadRun(const fs::path& sdir, const std::string& variant, RunTable& t, std:
       t.metric_order.push_back(it.key());
     t.values[variant][it.key()].push_back(it.value().get<double>());
   }
-  if (!t.refs.count(variant) && fs::exists(sdir / "config.json")) {
-    const Json c = ParseJson(ReadFile((sdir / "config.json").string()), (sdir / "config.json").string());
-    auto& list = t.refs[variant];
-    if (c.contains("reference"))
-      for (const auto& r : c["reference"])
-        list.push_back({r["metric"].get<std::string>(), r["value"].get<double>(), r["source"].get<std::string>()});
-  }
+  if (!t.refs.count(variant) && fs::exists(sdir / "config.json")) ReadConfig(sdir / "config.json", variant, t);
 }
 
 // Reads every <variant>/seed-<k>/ folder of the experiment, variants and seeds in name order.
@@ -158,15 +180,21 @@ const MetricStats* FindStats(const std::vector<MetricStats>& stats, const std::s
   return nullptr;
 }
 
-// The Markdown table: one row per headline metric (evaluation results first), one column per
-// variant, each cell "mean ± std [95 % CI]" and the paper's figure where declared.
-std::string MarkdownTable(RunTable& t, const std::vector<MetricStats>& stats) {
+// The metrics report.md shows, evaluation results first.
+std::vector<std::string> HeadlineMetrics(const RunTable& t) {
   std::vector<std::string> head;
   for (const auto& m : t.metric_order)
     if (Headline(m)) head.push_back(m);
   std::stable_sort(head.begin(), head.end(), [](const std::string& x, const std::string& y) {
     return (x.rfind("eval/", 0) == 0) > (y.rfind("eval/", 0) == 0);
   });
+  return head;
+}
+
+// The Markdown table: one row per headline metric (evaluation results first), one column per
+// variant, each cell "mean ± std [95 % CI]" and the paper's figure where declared.
+std::string MarkdownTable(RunTable& t, const std::vector<MetricStats>& stats) {
+  const std::vector<std::string> head = HeadlineMetrics(t);
   std::string md = "| metric |";
   for (const auto& v : t.variants) md += " " + v + " |";
   md += "\n|---|";
@@ -198,6 +226,7 @@ std::string Markdown(const std::string& name, RunTable& t, const ReportResult& o
   md += "Final values over seeds: mean ± standard deviation [95 % confidence interval of the mean] (n runs).";
   md += " Where the experiment declares a published figure it follows as *paper*.\n\n";
   md += MarkdownTable(t, out.stats);
+  if (!out.comparisons.empty()) md += "\n" + CompareMarkdown(out.comparisons);
   bool any_ref = false;
   for (const auto& s : out.stats) any_ref = any_ref || s.has_reference;
   if (any_ref) {
@@ -209,7 +238,9 @@ std::string Markdown(const std::string& name, RunTable& t, const ReportResult& o
     md += "\nLeft out (not complete):\n\n";
     for (const auto& r : out.incomplete) md += "- " + r + "\n";
   }
-  md += "\nEvery metric: `report.csv`. Learning curves: `plots/` (scripts/plot).\n";
+  md += "\nEvery metric: `report.csv`";
+  if (!out.comparisons.empty()) md += "; the comparisons: `report_compare.csv`";
+  md += ". Learning curves: `plots/` (scripts/plot).\n";
   return md;
 }
 
@@ -232,11 +263,16 @@ ReportResult WriteReport(const std::string& dir) {
     }
   }
 
+  if (!t.compare.empty()) out.comparisons = ComparePairs(t.compare, t.variants, t.base_of, out.stats, HeadlineMetrics(t));
   out.markdown = Markdown(fs::path(dir).filename().string(), t, out);
   out.markdown_path = (fs::path(dir) / "report.md").string();
   out.csv_path = (fs::path(dir) / "report.csv").string();
   WriteFileAtomic(out.markdown_path, out.markdown);
   WriteFileAtomic(out.csv_path, csv);
+  if (!t.compare.empty()) {
+    out.compare_csv_path = (fs::path(dir) / "report_compare.csv").string();
+    WriteFileAtomic(out.compare_csv_path, CompareCsv(out.comparisons));
+  }
   return out;
 }
 

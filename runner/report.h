@@ -10,6 +10,14 @@
 //                              "mean ± std [95 % CI]", the paper's figure beside ours where the
 //                              experiment declares a reference.
 // Runs that are not complete are listed and left out of the statistics.
+//
+// Where the runs' config.json declares "compare" (pairs of variants), every pair is tested on every
+// headline metric (runner/compare.h): both sides' mean ± std (n), the difference of means, Welch's t,
+// the Welch–Satterthwaite degrees of freedom, the two-sided p-value, and whether the two 95 %
+// intervals above are apart. A pair side naming a swept variant stands for its point with the
+// highest mean of that metric. Written as a section of report.md and as
+//   EXPERIMENT_DIR/report_compare.csv  a, b, metric, a_variant, b_variant, a_n, a_mean, a_std, b_n,
+//                                      b_mean, b_std, diff, t, dof, p, ci_separate
 #pragma once
 
 #include <string>
@@ -26,11 +34,24 @@ struct MetricStats {
   std::string source;
 };
 
+// One pair of "compare" on one metric.
+struct Comparison {
+  std::string a, b;                  // as "compare" names them
+  std::string a_variant, b_variant;  // the variants compared ("" when no run has the metric)
+  std::string metric;
+  int a_n = 0, b_n = 0;
+  double a_mean = 0, a_std = 0, b_mean = 0, b_std = 0;
+  double diff = 0, t = 0, dof = 0, p = 0;  // NaN when a side has n < 2; dof NaN when both stds are 0
+  std::string separate;                    // the 95 % intervals apart: "yes", "no", or "n < 2"
+};
+
 struct ReportResult {
   std::vector<MetricStats> stats;
+  std::vector<Comparison> comparisons;
   std::vector<std::string> incomplete;  // run folders left out
   std::string markdown;                 // the text of report.md
   std::string markdown_path, csv_path;
+  std::string compare_csv_path;         // "" when the experiment compares nothing
 };
 
 // The two-sided 95 % Student-t quantile for `dof` degrees of freedom (dof >= 1).

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "runner/compare.h"
 #include "runner/run_files.h"
 
 using namespace infobot;
@@ -76,6 +77,58 @@ TEST_CASE("report: mean, sample std and the t-interval over seeds, with referenc
   REQUIRE_THROWS_WITH(WriteReport((root / "nothing").string()), Catch::Contains("no experiment folder"));
   fs::create_directories(root.parent_path() / "empty");
   REQUIRE_THROWS_WITH(WriteReport((root.parent_path() / "empty").string()), Catch::Contains("holds no runs"));
+}
+
+TEST_CASE("report: the pairs of \"compare\" tested per headline metric, a sweep by its best point", "[report][compare]") {
+  const fs::path root = TempDir("report_compare") / "exp";
+  const Json compare = Json::parse(R"([["infobot", "count"], ["infobot", "icm"], ["count", "solo"]])");
+  auto run = [&](const std::string& variant, int seed, double success, const Json& extra) {
+    const fs::path dir = root / variant / ("seed-" + std::to_string(seed));
+    Summary(dir, "complete", {{"success", success}, {"policy_loss", 0.1}});
+    Json config = {{"variant", variant}, {"compare", compare}};
+    config.update(extra);
+    WriteFileAtomic((dir / "config.json").string(), config.dump());
+  };
+  const std::vector<double> infobot = {0.2, 0.4, 0.9}, count = {0.1, 0.2, 0.3};
+  for (int s = 0; s < 3; ++s) run("infobot", s, infobot[s], Json::object());
+  for (int s = 0; s < 3; ++s) run("count", s, count[s], Json::object());
+  const Json point = {{"sweep_point", {{"base", "icm"}, {"values", {{"agent.bonus.beta", 0.1}}}}}};
+  run("icm.beta-0.1", 0, 0.0, point);
+  run("icm.beta-0.1", 1, 0.1, point);
+  const Json best = {{"sweep_point", {{"base", "icm"}, {"values", {{"agent.bonus.beta", 0.01}}}}}};
+  run("icm.beta-0.01", 0, 0.6, best);
+  run("icm.beta-0.01", 1, 0.8, best);
+  run("solo", 0, 0.7, Json::object());
+  const ReportResult r = WriteReport(root.string());
+  REQUIRE(r.comparisons.size() == 3);  // policy_loss is not a headline metric
+  const Comparison& c = r.comparisons[0];
+  CHECK(c.metric == "success");
+  CHECK(c.t == Approx(1.3887301));
+  CHECK(c.dof == Approx(2.3058824));
+  CHECK(c.p == Approx(0.283834).margin(1e-5));
+  CHECK(r.comparisons[1].b_variant == "icm.beta-0.01");
+  CHECK(r.comparisons[2].separate == "n < 2");
+  CHECK_THAT(r.markdown, Catch::Contains("## Comparisons"));
+  CHECK_THAT(r.markdown, Catch::Contains(
+                             "| success | infobot: 0.5 ± 0.3606 (3) | count: 0.2 ± 0.1 (3) | 0.3 | 1.389 | 2.306 | 0.2838 | no |"));
+  CHECK_THAT(r.markdown, Catch::Contains("| icm → icm.beta-0.01: 0.7 ± 0.1414 (2) |"));
+  CHECK_THAT(r.markdown, Catch::Contains("| solo: 0.7 ± 0 (1) | n < 2 | n < 2 | n < 2 | n < 2 | n < 2 |"));
+  CHECK_THAT(r.markdown, Catch::Contains("the comparisons: `report_compare.csv`"));
+  REQUIRE(r.compare_csv_path == (root / "report_compare.csv").string());
+  const std::string csv = ReadFile(r.compare_csv_path);
+  CHECK_THAT(csv, Catch::Contains("\ninfobot,count,success,infobot,count,3,0.5,0.3606,3,0.2,0.1,0.3,1.389,2.306,0.2838,no\n"));
+  CHECK_THAT(csv, Catch::Contains("\ncount,solo,success,count,solo,3,0.2,0.1,1,0.7,0,,,,,n < 2\n"));
+  // A config whose "compare" is not pairs is refused by name.
+  WriteFileAtomic((root / "count" / "seed-0" / "config.json").string(), R"({"compare": [["count"]]})");
+  CHECK_THROWS_WITH(WriteReport(root.string()), Catch::Contains("config.json: \"compare\" holds an array, not a pair of variant names"));
+  // Without "compare": no comparisons and no report_compare.csv.
+  const fs::path plain = TempDir("report_plain") / "exp";
+  Summary(plain / "a" / "seed-0", "complete", {{"success", 0.5}});
+  const ReportResult none = WriteReport(plain.string());
+  CHECK(none.comparisons.empty());
+  CHECK(none.compare_csv_path.empty());
+  CHECK_FALSE(fs::exists(plain / "report_compare.csv"));
+  CHECK_THAT(none.markdown, !Catch::Contains("Comparisons"));
 }
 
 TEST_CASE("metrics files: a resumed run cuts them back to its checkpoint, torn lines included", "[report]") {
