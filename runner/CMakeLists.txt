@@ -4,10 +4,13 @@
 add_library(infobot_runner STATIC
   catalogue.cpp
   experiment.cpp
+  plan.cpp
+  sweep.cpp
   render_run.cpp
   heatmap.cpp
   run_files.cpp
   report.cpp
+  compare.cpp
   launcher.cpp
   process.cpp
 )
