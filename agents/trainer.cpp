@@ -143,14 +143,22 @@ torch::Tensor Trainer::StepBonus(const torch::Tensor& obs, const torch::Tensor& 
   Transition step;
   step.obs = obs, step.goal = goal, step.discrete = io_.DiscreteActions(), step.box = io_.ContinuousActions();
   step.next_obs = io_.NextObs(), step.done = io_.Done();
+  step.rows = torch::arange(static_cast<int64_t>(io_.rows()), torch::kInt64);
+  torch::Tensor live;  // the rows handed over: all, or those the mask keeps
+  if (mask.defined()) {
+    live = mask.nonzero().flatten();
+    if (live.numel() == 0) return torch::zeros({io_.rows()});
+    for (torch::Tensor* t : {&step.obs, &step.goal, &step.discrete, &step.box, &step.next_obs, &step.done, &step.rows})
+      *t = t->index_select(0, live);
+  }
   auto b = bonus_->Reward(step).to(torch::kFloat32).contiguous();
-  INFOBOT_CHECK(b.dim() == 1 && b.size(0) == io_.rows());
+  INFOBOT_CHECK(b.dim() == 1 && b.size(0) == step.rows.size(0));
   CheckFinite(b.sum(), "the exploration bonus");
-  const auto counted = mask.defined() ? b * mask : b;
-  stats->bonus += counted.mean().item<double>() / T;
-  bonus_abs_ += counted.abs().sum().item<double>();
-  reward_abs_ += (mask.defined() ? reward * mask : reward).abs().sum().item<double>();
-  return b;
+  stats->bonus += b.mean().item<double>() / T;
+  bonus_abs_ += b.abs().sum().item<double>();
+  reward_abs_ += (live.defined() ? reward.index_select(0, live) : reward).abs().sum().item<double>();
+  if (!live.defined()) return b;
+  return torch::zeros({io_.rows()}).index_copy_(0, live, b);
 }
 
 void Trainer::UpdateBonus(UpdateStats* stats) {

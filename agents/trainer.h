@@ -91,9 +91,10 @@ class Trainer : public Agent {
   // Adds the current observations to the provider's buffer and refreshes it on schedule.
   void BeginUpdate();
   // The exploration bonus (bonus.h) of the step just taken from `obs` / `goal` (the actions and
-  // the successors read from io_): [N]. `reward` [N] is the reward it is added to and `mask` [N]
-  // (or undefined) the rows that count; both feed the update's statistics (bonus: the mean per
-  // step, over T steps; bonus_share: sum |bonus| / (sum |bonus| + sum |reward|) over the rollout).
+  // the successors read from io_): [N]. `reward` [N] is the reward it is added to; `mask` [N] (or
+  // undefined: every row) the rows handed to the bonus, the others get 0 and leave its state
+  // alone. Both feed the update's statistics (bonus: the mean per step over the rows handed over,
+  // divided by T; bonus_share: sum |bonus| / (sum |bonus| + sum |reward|) over the rollout).
   torch::Tensor StepBonus(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& reward,
                           const torch::Tensor& mask, int T, UpdateStats* stats);
   // After the rollout: the bonus's own update, its statistics and bonus_share into `stats`.

@@ -27,6 +27,10 @@ struct Transition {
   torch::Tensor box;       // [N, D] float the continuous actions applied (D may be 0)
   torch::Tensor next_obs;  // [N, obs_shape...] the observations they led to (the final one at an episode's end)
   torch::Tensor done;      // [N] float 1 where the episode ended on this step
+  // [N] int64: each row's index among the trainer's rows (0..N-1 when every row is handed over;
+  // REINFORCE hands over only the rows whose episode is still running): a bonus with per-row
+  // state (RND's intrinsic returns) keys it by these.
+  torch::Tensor rows;
 };
 
 class Bonus {

@@ -60,14 +60,12 @@ void LoadLearned(torch::serialize::InputArchive& archive, torch::nn::Module& net
                  at::Generator& gen) {
   LoadModule(archive, "nets", nets, kFile);
   LoadOptimizer(archive, "optimizer", optimizer, kFile);
-  gen.set_state(ReadTensor(archive, "generator"));
-}
-
-double ReadScalar(torch::serialize::InputArchive& archive, const std::string& key) {
-  const auto t = ReadTensor(archive, key);
-  if (t.numel() != 1 || t.scalar_type() != torch::kFloat64 || !std::isfinite(t.item<double>()))
-    throw RuntimeError(std::string(kFile) + ": entry \"" + key + "\" is not one finite float64");
-  return t.item<double>();
+  const auto state = ReadTensor(archive, "generator");
+  const auto like = gen.get_state();
+  if (state.scalar_type() != like.scalar_type() || state.sizes() != like.sizes())
+    throw RuntimeError(std::string(kFile) + ": its generator's state in the checkpoint is not a CPU generator's (" +
+                       std::to_string(state.numel()) + " values, expected " + std::to_string(like.numel()) + " bytes)");
+  gen.set_state(state);
 }
 
 }  // namespace infobot::agents

@@ -26,7 +26,4 @@ void SaveLearned(torch::serialize::OutputArchive& archive, torch::nn::Module& ne
 void LoadLearned(torch::serialize::InputArchive& archive, torch::nn::Module& nets, torch::optim::Optimizer& optimizer,
                  at::Generator& gen);
 
-// A float64 scalar state entry (running statistics), checked finite.
-double ReadScalar(torch::serialize::InputArchive& archive, const std::string& key);
-
 }  // namespace infobot::agents

@@ -30,7 +30,7 @@ BonusSpec InfoBot() {
               {"bonus_states", "bonus_kl"}};
   s.params.Float("beta", 0.01, 0.0, 1e6, "the bonus weight")
       .String("checkpoint", "", "the training checkpoint whose encoder and prior are frozen (required)")
-      .Bool("counts", true, "divide by sqrt(c(s)) (the paper's bonus); false: beta * KL alone, the decision-state ablation");
+      .Bool("counts", true, "divide by sqrt(c(s)) (the paper's bonus); false: beta * KL alone, the decision-state ablation (key and bits unused, bonus_states 0)");
   AddKeyParams(&s.params);
   return s;
 }
@@ -70,7 +70,7 @@ BonusSpec Rnd() {
 BonusSpec Vime() {
   BonusSpec s{"vime",
               "VIME (Houthooft et al. 2016): eta * the information gain of a Bayesian dynamics model about each "
-              "transition, divided by the median of recent gains",
+              "transition, divided by the mean of recent batches' median gains",
               {},
               {"vime_gain", "vime_median", "vime_nll"}};
   s.params.Float("beta", 0.1, 0.0, 1e6, "eta, the bonus weight")
@@ -79,11 +79,11 @@ BonusSpec Vime() {
       .Float("likelihood_sd", 0.5, 1e-6, 100.0, "the Gaussian likelihood's std of the predicted next observation")
       .Float("step_size", 0.01, 1e-8, 100.0, "lambda of the second-order update whose KL is the gain (VIME's 0.01)")
       .Float("lr", 1e-4, 1e-8, 1.0, "the posterior's Adam learning rate (VIME's 1e-4)")
-      .Int("pool", 50000, 10, 10000000, "transitions kept for training the model (VIME's 100000; saved in checkpoints)")
+      .Int("pool", 50000, 10, 1000000, "transitions kept for training the model (VIME's 100000; allocated up front, saved in checkpoints)")
       .Int("batch", 10, 1, 100000, "transitions per gradient step (VIME's 10)")
-      .Int("train_every", 5000, 1, int64_t{1} << 40, "env steps between trainings of the model (one TRPO batch in VIME)")
+      .Int("train_every", 5000, 1, int64_t{1} << 40, "transitions (rows: instances x agents) between trainings of the model (one TRPO batch in VIME)")
       .Int("train_steps", 500, 0, 1000000, "gradient steps per training (VIME's 500)")
-      .Int("median_window", 10, 1, 100000, "trainings whose median gains normalise the bonus (VIME's 10)");
+      .Int("median_window", 10, 1, 100000, "batches (spans between trainings) whose median gains are averaged into the bonus's normaliser (VIME's 10)");
   return s;
 }
 

@@ -30,8 +30,10 @@ torch::Tensor RndBonus::Reward(const Transition& step) {
   const auto raw = Error(next);
   raw_sum_ += raw.sum().item<double>(), raw_rows_ += raw.size(0);
   // RND's reward normalisation: the running variance of the discounted intrinsic returns.
-  nets_->returns.mul_(options_.gamma).add_(raw.to(torch::kFloat64));
-  nets_->return_norm->Update(nets_->returns);
+  const auto rows = step.rows.defined() ? step.rows : torch::arange(raw.size(0), torch::kInt64);
+  const auto ret = nets_->returns.index_select(0, rows) * options_.gamma + raw.to(torch::kFloat64);
+  nets_->returns.index_copy_(0, rows, ret);
+  nets_->return_norm->Update(ret);
   return options_.beta * nets_->return_norm->Scale(raw);
 }
 
@@ -58,6 +60,11 @@ void RndBonus::Save(torch::serialize::OutputArchive& archive) const {
   SaveLearned(archive, *nets_, *optimizer_, gen_);
 }
 
-void RndBonus::Load(torch::serialize::InputArchive& archive) { LoadLearned(archive, *nets_, *optimizer_, gen_); }
+void RndBonus::Load(torch::serialize::InputArchive& archive) {
+  LoadLearned(archive, *nets_, *optimizer_, gen_);
+  for (const RunningNorm* n : {&nets_->obs_norm, &nets_->return_norm})
+    if (!((*n)->count() > 0) || ((*n)->var() < 0).any().item<bool>())
+      throw RuntimeError("the rnd bonus's running statistics in the checkpoint hold a count <= 0 or a negative variance");
+}
 
 }  // namespace infobot::agents

@@ -111,10 +111,21 @@ torch::Tensor VimeBonus::Reward(const Transition& step) {
   const float* g = gains.data_ptr<float>();
   gains_.insert(gains_.end(), g, g + N);
   gain_sum_ += gains.sum().item<double>(), gain_rows_ += N;
-  double norm = Median(std::vector<double>(medians_.begin(), medians_.end()));
-  if (medians_.empty()) norm = Median(std::vector<double>(g, g + N));  // no training yet
-  if (!(norm > 0)) norm = 1.0;
+  const double norm = Normaliser(Median(std::vector<double>(g, g + N)));
   return (options_.eta / norm) * gains;
+}
+
+// VIME's rule (openai/vime, process_samples): the mean of the last median_window batches' median
+// gains, the current one's included. Our batches are the trainings' spans and the current one
+// is still open, so this step's median stands in for it.
+double VimeBonus::Normaliser(double current_median) const {
+  double sum = current_median;
+  const size_t from = medians_.size() >= static_cast<size_t>(options_.median_window)
+                          ? medians_.size() - static_cast<size_t>(options_.median_window) + 1
+                          : 0;
+  for (size_t i = from; i < medians_.size(); ++i) sum += medians_[i];
+  const double mean = sum / static_cast<double>(medians_.size() - from + 1);
+  return mean > 0 ? mean : 1.0;
 }
 
 void VimeBonus::Train() {
@@ -148,7 +159,7 @@ void VimeBonus::Update() {
 }
 
 std::vector<std::pair<std::string, double>> VimeBonus::Stats() const {
-  return {{"vime_gain", gain_}, {"vime_median", Median(std::vector<double>(medians_.begin(), medians_.end()))}, {"vime_nll", nll_}};
+  return {{"vime_gain", gain_}, {"vime_median", medians_.empty() ? 0.0 : medians_.back()}, {"vime_nll", nll_}};
 }
 
 void VimeBonus::Save(torch::serialize::OutputArchive& archive) const {
@@ -174,10 +185,11 @@ void VimeBonus::Load(torch::serialize::InputArchive& archive) {
   if (!torch::isfinite(in).all().item<bool>() || !torch::isfinite(out).all().item<bool>()) bad("the replay pool is not finite");
   if (counters.numel() != 2 || counters.scalar_type() != torch::kInt64) bad("malformed counters");
   const int64_t next = counters[0].item<int64_t>(), since = counters[1].item<int64_t>();
-  if (next < 0 || next >= P || since < 0) bad("counters out of range");
+  if (next < 0 || next >= P || since < 0 || (in.size(0) < P && next != in.size(0))) bad("counters out of range");
   if (medians.dim() != 1 || medians.scalar_type() != torch::kFloat64 || gains.dim() != 1 ||
       gains.scalar_type() != torch::kFloat32 || !torch::isfinite(medians).all().item<bool>() ||
-      !torch::isfinite(gains).all().item<bool>())
+      !torch::isfinite(gains).all().item<bool>() || medians.numel() > options_.median_window ||
+      (medians < 0).any().item<bool>() || (gains < 0).any().item<bool>())
     bad("malformed gain history");
   if (stats.numel() != 2 || stats.scalar_type() != torch::kFloat64 || !torch::isfinite(stats).all().item<bool>())
     bad("malformed statistics");

@@ -15,8 +15,11 @@
 // 2 sigmoid(rho)^2 / sigma^2 for rho), whose KL is 0.5 * lambda^2 * grad^T H^-1 grad. With one
 // shared weight sample the per-transition gradients are outer products of the layer's input and
 // its output gradient, so every row's gain comes from a few matrix products (no per-row backward
-// pass). It is divided by the median of the last `median_window` trainings' median gains (before
-// the first training, by the current batch's median) and times eta (beta). Deviations: VIME
+// pass). It is divided by the mean of the last `median_window` batches' median gains (VIME's
+// rule; a batch is the span between two trainings, the open one represented by the current
+// step's median) and times eta (beta). The ELBO's KL term is weighted by 1 / pool size (Blundell
+// et al.'s weighting; VIME's code divides by a fixed 5 batches). The gain carries the 1/2 of the
+// second-order KL, which VIME's code leaves out: a constant that the normalisation removes. Deviations: VIME
 // normalises the network's inputs and targets by the pool's statistics; our observations are
 // bounded grids and screens, so it reads them raw.
 #pragma once
@@ -65,6 +68,7 @@ class VimeBonus : public Bonus {
     torch::Tensor mu_w1, rho_w1, mu_b1, rho_b1, mu_w2, rho_w2, mu_b2, rho_b2;
   };
   void Train();  // train_steps minibatch steps of the ELBO on the pool
+  double Normaliser(double current_median) const;
 
   VimeOptions options_;
   std::vector<int64_t> nvec_;

@@ -104,6 +104,8 @@ void VisitCounts::Load(torch::serialize::InputArchive& archive) {
     if (projection.sizes() != projection_.sizes() || projection.scalar_type() != torch::kFloat32)
       throw RuntimeError("the bonus's SimHash projection in the checkpoint is " + ShapeText(projection) +
                          "; this run's is " + ShapeText(projection_) + " (another \"bits\" or observation size)");
+    if (!torch::isfinite(projection).all().item<bool>())
+      throw RuntimeError("the bonus's SimHash projection in the checkpoint holds non-finite values");
     projection_ = projection.contiguous().clone();
   } else {
     torch::Tensor projection;
@@ -116,7 +118,7 @@ void VisitCounts::Load(torch::serialize::InputArchive& archive) {
     if (c < 1) throw RuntimeError("the bonus's visit counts in the checkpoint hold a count below 1");
     uint64_t k;
     std::memcpy(&k, keys.data_ptr<int64_t>() + i, sizeof k);
-    counts_[k] = c;
+    if (!counts_.emplace(k, c).second) throw RuntimeError("the bonus's visit counts in the checkpoint repeat a key");
   }
 }
 

@@ -8,6 +8,8 @@
 #include <set>
 
 #include "agents/a2c.h"
+#include "agents/ppo.h"
+#include "agents/reinforce.h"
 #include "agents/explore/count.h"
 #include "agents/explore/icm.h"
 #include "agents/explore/infobot.h"
@@ -234,7 +236,9 @@ TEST_CASE("every bonus's state survives a checkpoint: a resumed run continues ex
       {{"type", "count"}, {"beta", 0.1}, {"key", "simhash"}, {"bits", 12}},
       {{"type", "icm"}, {"feature_dim", 16}, {"hidden", 16}},
       {{"type", "rnd"}, {"feature_dim", 16}, {"hidden", 16}},
-      {{"type", "vime"}, {"hidden", 8}, {"train_every", 100}, {"train_steps", 5}, {"pool", 500}},
+      // train_every 70 rows: the checkpoint after 6 updates (240 rows) holds a training's span half
+      // done (its gains, the count since) and a pool that has wrapped
+      {{"type", "vime"}, {"hidden", 8}, {"train_every", 70}, {"train_steps", 5}, {"pool", 200}},
   };
   for (const auto& j : bonuses) {
     DYNAMIC_SECTION(j.dump()) {
@@ -289,4 +293,69 @@ TEST_CASE("bonus tables: unknown keys, bad values and type-less settings are ref
   CHECK(icm.params.Float("beta") == 0.01);  // each type's own defaults
   CHECK(icm.params.Int("feature_dim") == 288);
   CHECK(Options({{"type", "vime"}}).params.Float("beta") == 0.1);
+}
+
+TEST_CASE("PPO and REINFORCE resume a learned bonus exactly; REINFORCE hands it live rows only", "[bonus][checkpoint]") {
+  const std::string path = "bonus_test_learners.pt";
+  auto make = [](const std::string& algo, scenarios::VectorEnv& env, uint64_t seed) -> std::unique_ptr<Trainer> {
+    torch::manual_seed(seed);
+    Policy policy(testing::ShapeOf(env), NetworkOptions{});
+    if (algo == "ppo") {
+      PPOOptions o;
+      o.common.seed = seed, o.n_steps = 16;
+      return std::make_unique<PPO>(env, policy, o);
+    }
+    ReinforceOptions o;
+    o.common.seed = seed;
+    return std::make_unique<Reinforce>(env, policy, o);
+  };
+  for (const std::string algo : {"ppo", "reinforce"}) {
+    DYNAMIC_SECTION(algo) {
+      const auto options = Options({{"type", algo == "ppo" ? "rnd" : "icm"}, {"feature_dim", 8}, {"hidden", 8}});
+      auto s = scenarios::MakeScenario("gridworld/tmaze");
+      scenarios::VectorEnv env_a(s, 4, 5), env_b(s, 4, 6);
+      auto a = make(algo, env_a, 5);
+      a->SetBonus(MakeBonus(options, testing::ShapeOf(env_a), 4, 5));
+      const auto first = Trace(*a, 3);
+      CHECK(first[3] > 0);  // the mean bonus per step
+      a->SaveCheckpoint(path);
+      const auto next = Trace(*a, 2);
+      auto b = make(algo, env_b, 6);
+      b->SetBonus(MakeBonus(options, testing::ShapeOf(env_b), 4, 6));
+      b->LoadCheckpoint(path);
+      CHECK(Trace(*b, 2) == next);
+    }
+  }
+  std::remove(path.c_str());
+}
+
+namespace {
+// Counts the rows it is handed.
+struct RowCounter : Bonus {
+  int64_t rows = 0;
+  std::string name() const override { return "rows"; }
+  torch::Tensor Reward(const Transition& step) override {
+    rows += step.obs.size(0);
+    return torch::ones({step.obs.size(0)});
+  }
+  void Save(torch::serialize::OutputArchive&) const override {}
+  void Load(torch::serialize::InputArchive&) override {}
+};
+}  // namespace
+
+TEST_CASE("REINFORCE hands a bonus the rows of running episodes only", "[bonus]") {
+  auto s = scenarios::MakeScenario("gridworld/tmaze");
+  scenarios::VectorEnv env(s, 4, 3);
+  torch::manual_seed(3);
+  ReinforceOptions o;
+  o.common.seed = 3;
+  Reinforce r(env, Policy(testing::ShapeOf(env), NetworkOptions{}), o);
+  auto counter = std::make_shared<RowCounter>();
+  r.SetBonus(counter);
+  const auto st = r.Update();  // one episode per row
+  int64_t lengths = 0;
+  for (const auto& e : r.episodes()) lengths += e.length;
+  REQUIRE(r.episodes().size() == 4);
+  CHECK(counter->rows == lengths);
+  CHECK(st.bonus == Approx(1.0));  // the mean over the rows handed over
 }
