@@ -9,7 +9,10 @@ namespace {
 
 // The state key of the visit counts (count and infobot).
 void AddKeyParams(scenarios::ParamTable* t) {
-  t->Choice("key", "exact", {"exact", "simhash"},
+  t->Choice("state", "obs", {"obs", "obs_goal"},
+            "what s is for c(s): the observation, or the observation with the goal channel (where a small "
+            "egocentric view makes many cells look alike, the goal's relative position tells them apart)")
+      .Choice("key", "exact", {"exact", "simhash"},
             "what c(s) counts: the exact observation, or SimHash's k-bit key sign(A * phi(s)) (Tang et al. 2017), "
             "A a fixed Gaussian matrix, phi(s) the flattened observation")
       .Int("bits", 32, 1, 64, "SimHash: k, the key's bits (ignored by key \"exact\")");

@@ -10,9 +10,13 @@ namespace infobot::agents {
 
 class CountBonus : public Bonus {
  public:
-  explicit CountBonus(double beta, VisitCounts counts = {}) : beta_(beta), counts_(std::move(counts)) {}
+  // with_goal: c(s) counts the observation with the goal channel (agent.bonus.state "obs_goal").
+  explicit CountBonus(double beta, VisitCounts counts = {}, bool with_goal = false)
+      : beta_(beta), with_goal_(with_goal), counts_(std::move(counts)) {}
   std::string name() const override { return "count"; }
-  torch::Tensor Reward(const Transition& step) override { return beta_ * counts_.InverseSqrtAndCount(step.obs); }
+  torch::Tensor Reward(const Transition& step) override {
+    return beta_ * counts_.InverseSqrtAndCount(CountedState(step.obs, step.goal, with_goal_));
+  }
   std::vector<std::pair<std::string, double>> Stats() const override {
     return {{"bonus_states", static_cast<double>(counts_.size())}};
   }
@@ -22,6 +26,7 @@ class CountBonus : public Bonus {
 
  private:
   double beta_;
+  bool with_goal_;
   VisitCounts counts_;
 };
 

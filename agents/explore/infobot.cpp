@@ -34,7 +34,7 @@ torch::Tensor InfoBotBonus::Reward(const Transition& step) {
   kl_sum_ += kl.sum().item<double>();
   kl_rows_ += kl.size(0);
   if (!use_counts_) return beta_ * kl;
-  return beta_ * kl * counts_.InverseSqrtAndCount(step.obs);
+  return beta_ * kl * counts_.InverseSqrtAndCount(CountedState(step.obs, step.goal, with_goal_));
 }
 
 void InfoBotBonus::Update() {

@@ -13,8 +13,8 @@ namespace infobot::agents {
 
 class InfoBotBonus : public Bonus {
  public:
-  InfoBotBonus(Policy frozen, double beta, bool counts = true, VisitCounts keys = {})
-      : frozen_(std::move(frozen)), beta_(beta), use_counts_(counts), counts_(std::move(keys)) {}
+  InfoBotBonus(Policy frozen, double beta, bool counts = true, VisitCounts keys = {}, bool with_goal = false)
+      : frozen_(std::move(frozen)), beta_(beta), use_counts_(counts), with_goal_(with_goal), counts_(std::move(keys)) {}
   // Loads the bottleneck of a checkpoint's policy. `shape` must match the checkpoint's.
   static Policy FrozenEncoder(const std::string& path, const NetworkShape& shape);
   static std::shared_ptr<InfoBotBonus> FromCheckpoint(const std::string& path, const NetworkShape& shape, double beta) {
@@ -31,7 +31,7 @@ class InfoBotBonus : public Bonus {
  private:
   Policy frozen_;
   double beta_;
-  bool use_counts_;
+  bool use_counts_, with_goal_;  // with_goal: c(s) counts the observation with the goal
   VisitCounts counts_;
   double kl_sum_ = 0;  // the current rollout's summed KL and rows (Stats' bonus_kl: the last rollout's mean)
   int64_t kl_rows_ = 0;

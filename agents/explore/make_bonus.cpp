@@ -19,8 +19,10 @@ int64_t ObsSize(const NetworkShape& shape) {
 
 VisitCounts Keys(const scenarios::Params& p, const NetworkShape& shape, uint64_t seed) {
   if (p.Str("key") == "exact") return {};
-  return VisitCounts::SimHash(ObsSize(shape), static_cast<int>(p.Int("bits")), seed);
+  const int64_t dim = ObsSize(shape) + (p.Str("state") == "obs_goal" ? shape.goal_dim : 0);
+  return VisitCounts::SimHash(dim, static_cast<int>(p.Int("bits")), seed);
 }
+bool WithGoal(const scenarios::Params& p) { return p.Str("state") == "obs_goal"; }
 
 IcmOptions Icm(const scenarios::Params& p, uint64_t seed) {
   IcmOptions o;
@@ -55,10 +57,10 @@ std::shared_ptr<Bonus> MakeBonus(const BonusOptions& options, const NetworkShape
   const uint64_t s = seed * 0x9E3779B97F4A7C15ull + 0xB0B5;  // apart from the trainer's streams
   const int64_t D = ObsSize(shape);
   if (options.type == "none") return nullptr;
-  if (options.type == "count") return std::make_shared<CountBonus>(p.Float("beta"), Keys(p, shape, s));
+  if (options.type == "count") return std::make_shared<CountBonus>(p.Float("beta"), Keys(p, shape, s), WithGoal(p));
   if (options.type == "infobot")  // the frozen network reads what this policy reads
     return std::make_shared<InfoBotBonus>(InfoBotBonus::FrozenEncoder(p.Str("checkpoint"), shape), p.Float("beta"),
-                                          p.Bool("counts"), Keys(p, shape, s));
+                                          p.Bool("counts"), Keys(p, shape, s), WithGoal(p));
   if (options.type == "icm") return std::make_shared<IcmBonus>(D, shape.nvec, shape.box_dim, Icm(p, s));
   if (options.type == "rnd") return std::make_shared<RndBonus>(D, rows, Rnd(p, s));
   if (options.type == "vime") return std::make_shared<VimeBonus>(D, shape.nvec, shape.box_dim, Vime(p, s));

@@ -27,6 +27,12 @@ uint64_t HashRow(const float* data, int64_t n) {
   return h;
 }
 
+torch::Tensor CountedState(const torch::Tensor& obs, const torch::Tensor& goal, bool with_goal) {
+  const auto flat = obs.flatten(1).to(torch::kFloat32);
+  if (!with_goal || !goal.defined() || goal.size(1) == 0) return flat;
+  return torch::cat({flat, goal.to(torch::kFloat32)}, 1);
+}
+
 VisitCounts VisitCounts::SimHash(int64_t dim, int bits, uint64_t seed) {
   INFOBOT_CHECK(bits >= 1 && bits <= 64 && dim >= 1);
   VisitCounts v;

@@ -15,6 +15,10 @@ namespace infobot::agents {
 // FNV-1a over the row's bytes: the key of an observation (exact match, as the paper's c(s)).
 uint64_t HashRow(const float* data, int64_t n);
 
+// [N, D(+G)]: what c(s) counts of a row, its flattened observation, with the goal row beside it
+// when `with_goal` (agent.bonus.state "obs_goal").
+torch::Tensor CountedState(const torch::Tensor& obs, const torch::Tensor& goal, bool with_goal);
+
 class VisitCounts {
  public:
   VisitCounts() = default;  // exact keys

@@ -359,3 +359,15 @@ TEST_CASE("REINFORCE hands a bonus the rows of running episodes only", "[bonus]"
   CHECK(counter->rows == lengths);
   CHECK(st.bonus == Approx(1.0));  // the mean over the rows handed over
 }
+
+TEST_CASE("count bonus over state \"obs_goal\": one observation under two goals is two states", "[bonus]") {
+  const auto obs = torch::tensor({{1.f, 0.f}, {1.f, 0.f}});
+  Transition step = StepOf(obs);
+  step.goal = torch::tensor({{2.f}, {3.f}});
+  CountBonus plain(1.0), with_goal(1.0, VisitCounts(), /*with_goal=*/true);
+  const auto p = plain.Reward(step), g = with_goal.Reward(step);
+  CHECK(p[1].item<float>() == Approx(1.0 / std::sqrt(2.0)));  // the second row is the first's second visit
+  CHECK(g[1].item<float>() == Approx(1.0));                   // another goal: a first visit
+  auto sim = MakeBonus(Options({{"type", "count"}, {"key", "simhash"}, {"state", "obs_goal"}}), NetworkShape{{2}, 1, {3}}, 2, 1);
+  CHECK(sim->Reward(step).numel() == 2);  // the projection spans observation and goal
+}
