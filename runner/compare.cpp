@@ -137,6 +137,7 @@ std::vector<Comparison> ComparePairs(const std::vector<std::pair<std::string, st
       none.metric = m;
       const MetricStats* sa = Resolve(a, m, variants, base_of, stats);
       const MetricStats* sb = Resolve(b, m, variants, base_of, stats);
+      if (!sa && !sb) continue;  // a metric neither side reports (another bonus's statistics)
       Comparison c = Welch(sa ? *sa : none, sb ? *sb : none);
       c.a = a;
       c.b = b;

@@ -263,7 +263,13 @@ ReportResult WriteReport(const std::string& dir) {
     }
   }
 
-  if (!t.compare.empty()) out.comparisons = ComparePairs(t.compare, t.variants, t.base_of, out.stats, HeadlineMetrics(t));
+  if (!t.compare.empty()) {
+    // The evaluation metrics (the training window's when nothing was evaluated): what a pair is
+    // compared on; the losses and the bonuses' own statistics are not results.
+    std::vector<std::string> metrics, eval;
+    for (const auto& m : HeadlineMetrics(t)) (m.rfind("eval/", 0) == 0 ? eval : metrics).push_back(m);
+    out.comparisons = ComparePairs(t.compare, t.variants, t.base_of, out.stats, eval.empty() ? metrics : eval);
+  }
   out.markdown = Markdown(fs::path(dir).filename().string(), t, out);
   out.markdown_path = (fs::path(dir) / "report.md").string();
   out.csv_path = (fs::path(dir) / "report.csv").string();

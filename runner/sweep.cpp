@@ -2,6 +2,7 @@
 #include "runner/sweep.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -19,9 +20,14 @@ struct SweepKey {
   std::vector<std::string> parts;  // "<last key>-<value>" per value
 };
 
-// The shortest %g form that reads back as `x`, its exponent without '+' and leading zeros.
+// The shortest %g form that reads back as `x`, its exponent without '+' and leading zeros; a
+// whole number below 1e6 in plain digits (10, not 1e1).
 std::string ShortestNumber(double x) {
   char b[40];
+  if (x == std::floor(x) && std::fabs(x) < 1e6) {
+    std::snprintf(b, sizeof(b), "%.0f", x);
+    return b;
+  }
   for (int prec = 1; prec <= 17; ++prec) {
     std::snprintf(b, sizeof(b), "%.*g", prec, x);
     if (std::strtod(b, nullptr) == x) break;

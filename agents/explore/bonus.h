@@ -22,7 +22,7 @@ namespace infobot::agents {
 // is the trainer's copy; a bonus may keep it.
 struct Transition {
   torch::Tensor obs;       // [N, obs_shape...] the observations the actions were taken from (raw)
-  torch::Tensor goal;      // [N, G] the goal rows the policy read (G may be 0)
+  torch::Tensor goal;      // [N, G] the goal rows (the scenario's or agent.goal's; before a comm gate filters them; G may be 0)
   torch::Tensor discrete;  // [N, K] int64 the discrete actions taken (K may be 0)
   torch::Tensor box;       // [N, D] float the continuous actions applied (D may be 0)
   torch::Tensor next_obs;  // [N, obs_shape...] the observations they led to (the final one at an episode's end)

@@ -130,6 +130,9 @@ TEST_CASE("sweep values in names: the shortest exact number, booleans, plain str
   CHECK(SweepValueName(Json(1e-5)) == "1e-5");
   CHECK(SweepValueName(Json(2.5e-7)) == "2.5e-7");
   CHECK(SweepValueName(Json(1e20)) == "1e20");
+  CHECK(SweepValueName(Json(10.0)) == "10");  // whole numbers in digits, not 1e1
+  CHECK(SweepValueName(Json(1000.0)) == "1000");
+  CHECK(SweepValueName(Json(-20.0)) == "-20");
   CHECK(SweepValueName(Json(0.1)) == "0.1");
   CHECK(SweepValueName(Json(1.0)) == "1");
   CHECK(SweepValueName(Json(-0.5)) == "-0.5");
