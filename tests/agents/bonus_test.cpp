@@ -231,7 +231,7 @@ TEST_CASE("VIME: a surprising transition gains more than one the model has learn
 
 TEST_CASE("every bonus's state survives a checkpoint: a resumed run continues exactly", "[bonus][checkpoint]") {
   const std::string path = "bonus_test_resume.pt";
-  const std::vector<Json> bonuses{
+  std::vector<Json> bonuses{
       {{"type", "count"}, {"beta", 0.1}},
       {{"type", "count"}, {"beta", 0.1}, {"key", "simhash"}, {"bits", 12}},
       {{"type", "icm"}, {"feature_dim", 16}, {"hidden", 16}},
@@ -240,6 +240,13 @@ TEST_CASE("every bonus's state survives a checkpoint: a resumed run continues ex
       // done (its gains, the count since) and a pool that has wrapped
       {{"type", "vime"}, {"hidden", 8}, {"train_every", 70}, {"train_steps", 5}, {"pool", 200}},
   };
+  {  // the infobot bonus reads an encoder checkpoint: one from a short InfoBot run
+    Setup e(12);
+    Trace(*e.a2c, 3);
+    e.a2c->SaveCheckpoint("bonus_test_resume_encoder.pt");
+  }
+  bonuses.push_back({{"type", "infobot"}, {"beta", 5.0}, {"checkpoint", "bonus_test_resume_encoder.pt"}});
+  bonuses.push_back({{"type", "infobot"}, {"beta", 5.0}, {"checkpoint", "bonus_test_resume_encoder.pt"}, {"key", "simhash"}});
   for (const auto& j : bonuses) {
     DYNAMIC_SECTION(j.dump()) {
       const auto options = Options(j);
@@ -258,6 +265,7 @@ TEST_CASE("every bonus's state survives a checkpoint: a resumed run continues ex
     }
   }
   std::remove(path.c_str());
+  std::remove("bonus_test_resume_encoder.pt");
 }
 
 TEST_CASE("exact and SimHash counts do not load into each other", "[bonus][checkpoint]") {
