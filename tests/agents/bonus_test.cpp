@@ -36,19 +36,7 @@ Transition StepOf(const torch::Tensor& obs, const torch::Tensor& next = {}, cons
 
 BonusOptions Options(const Json& bonus) { return AgentConfig::FromJson(Json{{"bonus", bonus}}, "/agent").bonus; }
 
-struct Setup {
-  explicit Setup(uint64_t seed) : s(scenarios::MakeScenario("gridworld/tmaze")), env(s, 8, seed) {
-    torch::manual_seed(seed);
-    policy = Policy(testing::ShapeOf(env), NetworkOptions{});
-    A2COptions o;
-    o.common.seed = seed;
-    a2c = std::make_unique<A2C>(env, policy, o);
-  }
-  scenarios::ScenarioPtr s;
-  scenarios::VectorEnv env;
-  Policy policy{nullptr};
-  std::unique_ptr<A2C> a2c;
-};
+using Setup = testing::TmazeA2C;
 
 // Each update's losses, mean bonus and the bonus's named statistics.
 std::vector<double> Trace(Trainer& t, int updates) {

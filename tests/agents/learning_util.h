@@ -2,6 +2,9 @@
 // greedy evaluation of success.
 #pragma once
 
+#include <memory>
+
+#include "agents/a2c.h"
 #include "agents/policy.h"
 #include "agents/trainer.h"
 #include "scenarios/vector_env.h"
@@ -39,5 +42,20 @@ inline double GreedySuccess(agents::Policy policy, scenarios::ScenarioPtr s, int
   for (int v : success) n += v;
   return static_cast<double>(n) / episodes;
 }
+
+// A2C on a seeded tmaze batch with the default network (the trainer, checkpoint and bonus tests).
+struct TmazeA2C {
+  explicit TmazeA2C(uint64_t seed, int envs = 8) : s(scenarios::MakeScenario("gridworld/tmaze")), env(s, envs, seed) {
+    torch::manual_seed(seed);
+    policy = agents::Policy(ShapeOf(env), agents::NetworkOptions{});
+    agents::A2COptions o;
+    o.common.seed = seed;
+    a2c = std::make_unique<agents::A2C>(env, policy, o);
+  }
+  scenarios::ScenarioPtr s;
+  scenarios::VectorEnv env;
+  agents::Policy policy{nullptr};
+  std::unique_ptr<agents::A2C> a2c;
+};
 
 }  // namespace infobot::testing

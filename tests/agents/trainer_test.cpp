@@ -18,19 +18,7 @@ using namespace infobot;
 using namespace infobot::agents;
 
 namespace {
-struct Setup {
-  explicit Setup(uint64_t seed, int envs = 8) : s(scenarios::MakeScenario("gridworld/tmaze")), env(s, envs, seed) {
-    torch::manual_seed(seed);
-    policy = Policy(testing::ShapeOf(env), NetworkOptions{});
-    A2COptions o;
-    o.common.seed = seed;
-    a2c = std::make_unique<A2C>(env, policy, o);
-  }
-  scenarios::ScenarioPtr s;
-  scenarios::VectorEnv env;
-  Policy policy{nullptr};
-  std::unique_ptr<A2C> a2c;
-};
+using Setup = testing::TmazeA2C;
 std::vector<double> Losses(Trainer& t, int updates) {
   std::vector<double> out;
   for (int u = 0; u < updates; ++u) {
