@@ -1,6 +1,7 @@
 // tests/runner/experiment_test.cpp — the experiment loader: a valid file resolves completely, the
 // resolved config is itself valid, and a table of bad files each give their exact message.
 #include "runner/experiment.h"
+#include "tests/runner/plan_util.h"
 
 #include <catch2/catch.hpp>
 
@@ -285,14 +286,7 @@ const char* kPlan = R"({
   }
 })";
 
-std::string PlanError(const std::string& text, const PlanOptions& o = {}) {
-  try {
-    LoadPlan(ParseJson(text, "p.json"), o);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using testing::PlanError;
 }  // namespace
 
 TEST_CASE("variants are JSON merge patches onto the base", "[experiment]") {

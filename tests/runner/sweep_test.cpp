@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "runner/experiment.h"
+#include "tests/runner/plan_util.h"
 
 using namespace infobot;
 using namespace infobot::runner;
@@ -30,14 +31,7 @@ const char* kSweep = R"({
   }
 })";
 
-std::string PlanError(const std::string& text, const PlanOptions& o = {}) {
-  try {
-    LoadPlan(ParseJson(text, "p.json"), o);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using testing::PlanError;
 
 std::vector<std::string> Names(const Plan& plan) {
   std::vector<std::string> names;
