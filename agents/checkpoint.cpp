@@ -136,6 +136,10 @@ void LoadModule(torch::serialize::InputArchive& archive, const std::string& key,
   for (const auto& p : module.named_parameters(true)) have[p.key()] = p.value();
   for (const auto& b : module.named_buffers(true)) have[b.key()] = b.value();
   for (const auto& [name, like] : want) CheckLike(have[name], like, file, key + " tensor \"" + name + "\"");
+  // LibTorch's reader set_()s each parameter onto the file's tensor, strides included: a stride-0
+  // or aliased entry would make the optimiser's in-place step fail (or write one value twice).
+  torch::NoGradGuard no_grad;
+  for (auto& [name, t] : have) t.set_(t.clone(at::MemoryFormat::Contiguous));
 }
 
 void LoadOptimizer(torch::serialize::InputArchive& archive, const std::string& key, torch::optim::Optimizer& optimizer,
@@ -152,15 +156,22 @@ void LoadOptimizer(torch::serialize::InputArchive& archive, const std::string& k
       auto found = optimizer.state().find(c10::guts::to_string(p.unsafeGetTensorImpl()));
       if (found == optimizer.state().end()) continue;  // no step taken yet
       const std::string what = "optimiser state";
-      auto like = [&](const torch::Tensor& t, bool required) {
+      // Checked, then owned: a fresh contiguous copy, since the optimiser updates its state in
+      // place and a file may hold it expanded (stride 0) or aliased with another entry.
+      auto own = [&](const torch::Tensor& t, bool required) {
         if (required || t.defined()) CheckLike(t, p, file, what);
+        return t.defined() ? t.clone(at::MemoryFormat::Contiguous) : t;
       };
       if (auto* r = dynamic_cast<torch::optim::RMSpropParamState*>(found->second.get())) {
         if (r->step() < 0) throw RuntimeError(file + " holds a negative optimiser step count");
-        like(r->square_avg(), true), like(r->momentum_buffer(), false), like(r->grad_avg(), false);
+        r->square_avg(own(r->square_avg(), true));
+        r->momentum_buffer(own(r->momentum_buffer(), false));
+        r->grad_avg(own(r->grad_avg(), false));
       } else if (auto* a = dynamic_cast<torch::optim::AdamParamState*>(found->second.get())) {
         if (a->step() < 0) throw RuntimeError(file + " holds a negative optimiser step count");
-        like(a->exp_avg(), true), like(a->exp_avg_sq(), true), like(a->max_exp_avg_sq(), false);
+        a->exp_avg(own(a->exp_avg(), true));
+        a->exp_avg_sq(own(a->exp_avg_sq(), true));
+        a->max_exp_avg_sq(own(a->max_exp_avg_sq(), false));
       }
     }
   }

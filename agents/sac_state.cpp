@@ -67,7 +67,11 @@ void SAC::LoadCheckpoint(const std::string& path) {
   const Json want = Metadata();
   CheckMetadata(path, meta, want, {"format", "algorithm", "scenario", "num_envs", "network", "shape", "goal_provider",
                                    "replay_capacity"});
-  const bool has_replay = meta.value("replay", false) == true;
+  const Json replay = meta.contains("replay") ? meta["replay"] : Json(false);
+  if (!replay.is_boolean())
+    throw RuntimeError("checkpoint " + path + " has malformed metadata: its replay is " + replay.dump() +
+                       ", expected true or false");
+  const bool has_replay = replay.get<bool>();
   const std::string file = "checkpoint " + path;
   ReadEntries("checkpoint " + path, [&] {
     LoadModule(archive, "actor", *actor_, file);

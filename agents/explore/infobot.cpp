@@ -12,7 +12,11 @@ Policy InfoBotBonus::FrozenEncoder(const std::string& path, const NetworkShape& 
   if (!meta.contains("network") || !meta.contains("shape"))
     throw RuntimeError("encoder checkpoint " + path + " has no network description in its metadata");
   const NetworkOptions options = NetworkOptions::FromJson(meta["network"], "/checkpoint/network");
-  if (meta.value("obs_norm", false) == true)
+  const Json norm = meta.contains("obs_norm") ? meta["obs_norm"] : Json(false);
+  if (!norm.is_boolean())
+    throw RuntimeError("encoder checkpoint " + path + " has malformed metadata: its obs_norm is " + norm.dump() +
+                       ", expected true or false");
+  if (norm.get<bool>())
     throw RuntimeError("encoder checkpoint " + path + " was trained on normalised observations (ppo normalize_obs); "
                        "the bonus reads raw ones: train the encoder without normalize_obs");
   if (options.bottleneck != "kl") throw RuntimeError("encoder checkpoint " + path + " has no bottleneck to transfer");

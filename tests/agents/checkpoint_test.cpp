@@ -182,6 +182,32 @@ TEST_CASE("the optimiser's options stay this run's; Adam state of another shape 
              Catch::Contains("does not fit this run: its optimiser state"));
 }
 
+TEST_CASE("expanded or aliased parameters and Adam state in a file are loaded as owned copies", "[checkpoint]") {
+  // LibTorch's reader keeps a file's strides; a stride-0 exp_avg or weight made Adam's in-place
+  // step throw "more than one element of the written-to tensor refers to a single memory
+  // location" (fuzz/checkpoint_fuzz.cpp found it). Loaded, they train as their materialised values.
+  const auto tree = TrainedTree(true);
+  auto expand = [](std::vector<Node>& t, bool materialise) {
+    for (const char* prefix : {"optimizer", "policy"}) {
+      Node* n = Largest(t, prefix);
+      const auto one = n->tensor.reshape({-1}).slice(0, 0, 1);
+      n->tensor = materialise ? one.expand(n->tensor.sizes()).clone() : one.expand(n->tensor.sizes());
+    }
+  };
+  auto update_after = [&](bool materialise) {
+    auto t = tree;
+    expand(t, materialise);
+    const std::string path = Write(materialise ? "dense.pt" : "expanded.pt", fuzz::TreeBytes(t));
+    Setup b(9, true);
+    b.trainer->LoadCheckpoint(path);
+    std::remove(path.c_str());
+    return b.trainer->Update().policy_loss;
+  };
+  double expanded = 0;
+  REQUIRE_NOTHROW(expanded = update_after(false));
+  CHECK(expanded == update_after(true));
+}
+
 TEST_CASE("a damaged checkpoint file is refused before LibTorch reads it", "[checkpoint]") {
   Setup a(3);
   a.trainer->Update();
@@ -221,6 +247,15 @@ TEST_CASE("a damaged checkpoint file is refused before LibTorch reads it", "[che
   const std::string edited = Write("encoder.pt", fuzz::TreeBytes(tree));
   CHECK_THROWS_WITH(InfoBotBonus::FromCheckpoint(edited, testing::ShapeOf(a.env), 1.0),
                     Catch::Contains("does not fit this run: its policy tensor"));
+  // Metadata of the wrong type is named (the fuzzer found a number where a flag belongs).
+  tree = fuzz::ReadTreeFile("checkpoint_test_good.pt");
+  Node* meta = fuzz::FindNode(tree, {"metadata"});
+  Json m = Json::parse(meta->value.toStringRef());
+  m["obs_norm"] = 1;
+  meta->value = c10::IValue(m.dump());
+  const std::string typed = Write("encoder.pt", fuzz::TreeBytes(tree));
+  CHECK_THROWS_WITH(InfoBotBonus::FromCheckpoint(typed, testing::ShapeOf(a.env), 1.0),
+                    Catch::Contains("has malformed metadata: its obs_norm is 1, expected true or false"));
   for (const char* f : {"checkpoint_test_good.pt", "checkpoint_test_cut.pt", "checkpoint_test_encoder.pt"}) std::remove(f);
 }
 

@@ -6,7 +6,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 
+#include "fuzz/archive_tree.h"
 #include "scenarios/vector_env.h"
 
 using namespace infobot;
@@ -272,6 +274,18 @@ TEST_CASE("sac: a checkpoint continues the same next updates, with or without a 
     } else {
       CHECK(b.gradient_steps() == a.gradient_steps() - 10);  // waits for learning_starts fresh transitions
     }
+    // A flag of the wrong type is named (the checkpoint fuzzer found it).
+    auto tree = fuzz::ReadTreeFile("sac_test.pt");
+    fuzz::Node* meta = fuzz::FindNode(tree, {"metadata"});
+    REQUIRE(meta != nullptr);
+    Json m = Json::parse(meta->value.toStringRef());
+    m["replay"] = 1;
+    meta->value = c10::IValue(m.dump());
+    std::ofstream("sac_test_typed.pt", std::ios::binary) << fuzz::TreeBytes(tree);
+    SAC c(env_b, Tiny("kl"), ob);
+    CHECK_THROWS_WITH(c.LoadCheckpoint("sac_test_typed.pt"),
+                      Catch::Contains("has malformed metadata: its replay is 1, expected true or false"));
+    std::remove("sac_test_typed.pt");
     std::remove("sac_test.pt");
   }
 }
