@@ -23,6 +23,9 @@ class ActionDistribution {
   torch::Tensor KL(const ActionDistribution& other) const;
   // Per-component log-probabilities [N, sum(nvec)] (normalised logits).
   const std::vector<torch::Tensor>& log_probs() const { return log_probs_; }
+  // The Gaussian part's [N, box_dim] mean and log standard deviation (undefined or empty without one).
+  const torch::Tensor& mean() const { return mean_; }
+  const torch::Tensor& log_std() const { return log_std_; }
 
  private:
   std::vector<int64_t> nvec_;

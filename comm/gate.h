@@ -34,6 +34,8 @@ class MessageGate : public agents::GoalFilter {
 
   // The per-message KL(pi_k || pi_0) of the last Apply, [N, blocks] (for tests and analysis).
   const torch::Tensor& last_kl() const { return last_kl_; }
+  double tau() const { return tau_; }
+  bool filters() const { return filter_; }  // false: measures only, delivers every present message
 
  private:
   int blocks_;

@@ -6,10 +6,39 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.h"
+#include "core/json_reader.h"
 
 namespace infobot::render {
+
+namespace {
+
+// The recorded commands' number and colour formats (canvas.h, Record).
+std::string Num(double v) {
+  char b[32];
+  const double r = std::round(v * 10) / 10;
+  std::snprintf(b, sizeof(b), "%.1f", r == 0 ? 0.0 : r);  // no "-0.0"
+  std::string s = b;
+  if (s.size() > 2 && s.compare(s.size() - 2, 2, ".0") == 0) s.resize(s.size() - 2);
+  return s;
+}
+
+std::string Alpha(double a) {
+  char b[16];
+  std::snprintf(b, sizeof(b), "%.3g", std::clamp(a, 0.0, 1.0));
+  return b;
+}
+
+std::string Hex(Rgb c) {
+  auto byte = [](double v) { return static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
+  char b[16];
+  std::snprintf(b, sizeof(b), "\"#%02x%02x%02x\"", byte(c.r), byte(c.g), byte(c.b));
+  return b;
+}
+
+}  // namespace
 
 Canvas::Canvas(int width, int height) : width_(width), height_(height) {
   INFOBOT_CHECK(width > 0 && height > 0);
@@ -38,6 +67,7 @@ void Canvas::ToPixels(double x, double y, double* px, double* py) const {
 void Canvas::Clear(Rgb c) {
   cairo_set_source_rgb(cr_, c.r, c.g, c.b);
   cairo_paint(cr_);
+  if (record_) record_->push_back("[\"C\"," + Hex(c) + "]");
 }
 
 void Canvas::Circle(double x, double y, double radius, Rgb c, double alpha) {
@@ -47,6 +77,9 @@ void Canvas::Circle(double x, double y, double radius, Rgb c, double alpha) {
   cairo_arc(cr_, px, py, radius * scale_, 0, 2 * M_PI);
   cairo_set_source_rgba(cr_, c.r, c.g, c.b, alpha);
   cairo_fill(cr_);
+  if (record_)
+    record_->push_back("[\"c\"," + Num(px) + "," + Num(py) + "," + Num(radius * scale_) + "," + Hex(c) + "," +
+                       Alpha(alpha) + "]");
 }
 
 void Canvas::CircleOutline(double x, double y, double radius, Rgb c, double width_px, double alpha) {
@@ -57,21 +90,33 @@ void Canvas::CircleOutline(double x, double y, double radius, Rgb c, double widt
   cairo_set_source_rgba(cr_, c.r, c.g, c.b, alpha);
   cairo_set_line_width(cr_, width_px);
   cairo_stroke(cr_);
+  if (record_)
+    record_->push_back("[\"o\"," + Num(px) + "," + Num(py) + "," + Num(radius * scale_) + "," + Hex(c) + "," +
+                       Num(width_px) + "," + Alpha(alpha) + "]");
 }
 
-void Canvas::Polygon(const double* xy, int n, Rgb c, double alpha) {
+void Canvas::FillPath(const double* pxy, int n, Rgb c, double alpha) {
   cairo_new_path(cr_);
   for (int k = 0; k < n; ++k) {
-    double px, py;
-    ToPixels(xy[2 * k], xy[2 * k + 1], &px, &py);
     if (k == 0)
-      cairo_move_to(cr_, px, py);
+      cairo_move_to(cr_, pxy[0], pxy[1]);
     else
-      cairo_line_to(cr_, px, py);
+      cairo_line_to(cr_, pxy[2 * k], pxy[2 * k + 1]);
   }
   cairo_close_path(cr_);
   cairo_set_source_rgba(cr_, c.r, c.g, c.b, alpha);
   cairo_fill(cr_);
+  if (record_) {
+    std::string cmd = "[\"p\",[";
+    for (int k = 0; k < 2 * n; ++k) cmd += (k ? "," : "") + Num(pxy[k]);
+    record_->push_back(cmd + "]," + Hex(c) + "," + Alpha(alpha) + "]");
+  }
+}
+
+void Canvas::Polygon(const double* xy, int n, Rgb c, double alpha) {
+  std::vector<double> pxy(2 * static_cast<size_t>(std::max(n, 0)));
+  for (int k = 0; k < n; ++k) ToPixels(xy[2 * k], xy[2 * k + 1], &pxy[2 * k], &pxy[2 * k + 1]);
+  FillPath(pxy.data(), n, c, alpha);
 }
 
 void Canvas::Rect(double x0, double y0, double x1, double y1, Rgb c, double alpha) {
@@ -92,6 +137,9 @@ void Canvas::Line(double x0, double y0, double x1, double y1, Rgb c, double widt
   cairo_set_dash(cr_, dash, dashed ? 2 : 0, 0);
   cairo_stroke(cr_);
   cairo_set_dash(cr_, dash, 0, 0);
+  if (record_)
+    record_->push_back("[\"l\"," + Num(a) + "," + Num(b) + "," + Num(d) + "," + Num(e) + "," + Hex(c) + "," +
+                       Num(width_px) + "," + (dashed ? "1" : "0") + "]");
 }
 
 void Canvas::Text(double x, double y, const std::string& text, double size_px, Rgb c) {
@@ -101,10 +149,20 @@ void Canvas::Text(double x, double y, const std::string& text, double size_px, R
   cairo_set_font_size(cr_, size_px);
   cairo_text_extents_t ext;
   cairo_text_extents(cr_, text.c_str(), &ext);
-  TextPx(px - ext.width / 2 - ext.x_bearing, py - ext.height / 2 - ext.y_bearing, text, size_px, c);
+  DrawText(px - ext.width / 2 - ext.x_bearing, py - ext.height / 2 - ext.y_bearing, text, size_px, c);
+  if (record_)
+    record_->push_back("[\"t\"," + Num(px) + "," + Num(py) + "," + Json(text).dump(-1, ' ', false, Json::error_handler_t::replace) +
+                       "," + Num(size_px) + "," + Hex(c) + ",1]");
 }
 
 void Canvas::TextPx(double px, double py, const std::string& text, double size_px, Rgb c) {
+  DrawText(px, py, text, size_px, c);
+  if (record_)
+    record_->push_back("[\"t\"," + Num(px) + "," + Num(py) + "," + Json(text).dump(-1, ' ', false, Json::error_handler_t::replace) +
+                       "," + Num(size_px) + "," + Hex(c) + ",0]");
+}
+
+void Canvas::DrawText(double px, double py, const std::string& text, double size_px, Rgb c) {
   cairo_select_font_face(cr_, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
   cairo_set_font_size(cr_, size_px);
   cairo_set_source_rgb(cr_, c.r, c.g, c.b);

@@ -47,6 +47,19 @@ class Canvas {
   void Text(double x, double y, const std::string& text, double size_px, Rgb colour);
   void TextPx(double px, double py, const std::string& text, double size_px, Rgb colour);
 
+  // Drawing commands, for viewers that redraw a scene elsewhere (runner/replay.cpp's HTML page):
+  // while `out` is set, every primitive also appends one command to it, in image pixels (y down),
+  // as a JSON array (colours "#rrggbb", lengths rounded to 0.1 px):
+  //   ["C", colour]                                  Clear
+  //   ["c", x, y, r, colour, alpha]                  Circle (filled)
+  //   ["o", x, y, r, colour, width, alpha]           CircleOutline
+  //   ["p", [x0, y0, x1, y1, ...], colour, alpha]    Polygon and Rect (filled)
+  //   ["l", x0, y0, x1, y1, colour, width, dashed]   Line (dashed 0 | 1; dash 4 px on, 3 off)
+  //   ["t", x, y, text, size, colour, centred]       Text (centred 1: centred on x, y) and TextPx
+  //                                                  (centred 0: left end of the baseline at x, y)
+  // Text is bold sans-serif at `size` pixels. nullptr stops recording.
+  void Record(std::vector<std::string>* out) { record_ = out; }
+
   // Writes the image as PNG; a RuntimeError naming the path when it cannot.
   void WritePng(const std::string& path) const;
   // Packed RGB bytes, row after row (for the GIF writer and tests).
@@ -57,6 +70,9 @@ class Canvas {
   cairo_surface_t* surface_;
   cairo_t* cr_;
   double scale_ = 1, ox_ = 0, oy_ = 0;  // pixel = (ox + scale * x, oy - scale * y)
+  std::vector<std::string>* record_ = nullptr;  // Record(): the commands drawn since
+  void DrawText(double px, double py, const std::string& text, double size_px, Rgb colour);
+  void FillPath(const double* pxy, int n, Rgb fill, double alpha);  // pixel coordinates
 };
 
 // An animated GIF, written frame by frame (a fixed 252-colour palette: 6 x 7 x 6 levels of R, G, B;

@@ -7,6 +7,7 @@
 //   infobot render TARGET [...]      PNG frames and a GIF of episodes (scenario name or JSON file;
 //                                    --checkpoint plays a trained policy)
 //   infobot heatmap CHECKPOINT [...] decision-state maps of a trained grid agent (KL and visits per cell)
+//   infobot replay CHECKPOINT [...]  a self-contained HTML viewer of episodes of a trained policy
 //   infobot report EXPERIMENT_DIR    the comparison table (Markdown, CSV) and learning curves
 //   infobot train RUN_DIR [--resume] one run (what `run` starts per job; usable by hand)
 //
@@ -56,7 +57,7 @@ std::string SelfExe(const char* argv0) {
 // so an Args is built in place and never copied.
 struct Args {
   CLI::App *list = nullptr, *validate = nullptr, *run = nullptr, *train = nullptr, *eval = nullptr, *render = nullptr,
-           *heatmap = nullptr, *report = nullptr;
+           *heatmap = nullptr, *report = nullptr, *replay = nullptr;
   bool names_only = false, markdown = false;
 
   std::string validate_file;
@@ -86,6 +87,12 @@ struct Args {
   infobot::runner::HeatmapOptions ho;
 
   std::string report_dir;
+
+  std::string replay_ckpt, replay_target;
+  std::vector<std::string> replay_params;
+  infobot::runner::ReplayOptions rp;
+  int64_t replay_seed = 0;
+  bool replay_greedy = false, replay_stochastic = false;
 };
 
 // `infobot list` and `infobot validate`.
@@ -172,6 +179,36 @@ void AddHeatmapAndReport(CLI::App& app, Args& a) {
 
   a.report = app.add_subcommand("report", "write the comparison table (report.md, report.csv) and plots");
   a.report->add_option("EXPERIMENT_DIR", a.report_dir, "runs/<experiment>")->required();
+}
+
+// `infobot replay`.
+void AddReplay(CLI::App& app, Args& a) {
+  auto* replay = a.replay = app.add_subcommand(
+      "replay", "write a self-contained HTML viewer of a trained policy's episodes (scene, actions, KL, messages)");
+  replay->add_option("CHECKPOINT", a.replay_ckpt, "runs/.../checkpoints/latest.pt")->required();
+  replay->add_option("TARGET", a.replay_target, "a scenario name or JSON file (default: the run's own scenario)");
+  replay->add_option("--param,-p", a.replay_params, "scenario parameter override name=value (repeatable)");
+  replay->add_option("--episodes", a.rp.episodes, "episodes to play")->check(CLI::Range(1, 100));
+  replay->add_flag("--greedy", a.replay_greedy, "mode actions and the bottleneck's mean (default: as the run's)");
+  replay->add_flag("--stochastic", a.replay_stochastic, "sample actions (default: as the run's evaluation.greedy)")
+      ->excludes("--greedy");
+  replay->add_option("--seed", a.replay_seed, "seed (the episode instance 0 of a run with this seed starts with)")
+      ->check(CLI::Range(int64_t{0}, std::numeric_limits<int64_t>::max()));
+  replay->add_option("--out", a.rp.out_file, "the HTML file (default <run>/replay.html)");
+  replay->add_option("--size", a.rp.size, "scene side in pixels")->check(CLI::Range(64, 2048));
+  replay->add_flag("--force", a.rp.force, "overwrite an existing file");
+}
+
+// `infobot replay CHECKPOINT`: writes the viewer and says what it holds.
+void Replay(Args& a) {
+  std::optional<bool> greedy;
+  if (a.replay_greedy || a.replay_stochastic) greedy = a.replay_greedy;
+  a.rp.seed = static_cast<uint64_t>(a.replay_seed);
+  const auto r = infobot::runner::ReplayCheckpoint(a.replay_ckpt, a.replay_target, a.replay_params, greedy, a.rp);
+  std::cout << "wrote " << r.file << " (" << r.lengths.size() << " episode(s), " << (r.bytes + 1023) / 1024
+            << " KiB; open it in a browser)\n";
+  for (size_t e = 0; e < r.returns.size(); ++e)
+    std::cout << "episode " << e << ": " << r.lengths[e] << " steps, return " << r.returns[e] << " (mean over agents)\n";
 }
 
 // `infobot validate FILE`: the resolved plan on stdout, itself a valid experiment file
@@ -270,6 +307,8 @@ int RunCommand(Args& a, const char* argv0) {
     Report(a.report_dir, plot_script);
   } else if (*a.render) {
     Render(a);
+  } else if (*a.replay) {
+    Replay(a);
   }
   return 0;
 }
@@ -288,6 +327,7 @@ int main(int argc, char** argv) {
   AddEval(app, a);
   AddRender(app, a);
   AddHeatmapAndReport(app, a);
+  AddReplay(app, a);
 
   try {
     app.parse(argc, argv);

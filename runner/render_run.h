@@ -15,8 +15,29 @@
 
 namespace infobot::runner {
 
+// What a trained policy computed for the actions it just chose, per agent (`infobot replay`).
+struct AgentInsight {
+  std::vector<std::vector<float>> probs;  // per discrete component: its action probabilities
+  std::vector<float> mean, std;           // the Gaussian part's mean and standard deviation (box actions)
+  float kl = 0;                           // the bottleneck's KL(p(z|s,g) || q(z|s)), nats (0 without one)
+};
+// A received message (a non-zero block of the listener's goal channel) and what the listener's
+// gate made of it: its KL(pi(a|s,m) || pi(a|s)) against the habit, and whether it was delivered.
+struct MessageMark {
+  int listener = 0, speaker = 0;
+  int symbol = -1;  // the block's largest entry (its one-hot symbol)
+  float kl = 0;
+  bool delivered = true;
+};
+struct StepInsight {
+  std::vector<AgentInsight> agents;
+  std::vector<MessageMark> messages;
+  bool gated = false;  // a gate decided the deliveries (else every present message was delivered)
+  double tau = 0;      // the gate's threshold
+};
+
 // Chooses one instance's actions from its observation and goal rows (EnvIO layout: agent after
-// agent). The random policy is the default; train_run.cpp adapts a trained policy.
+// agent). The random policy is the default; checkpoint_play.h adapts a trained policy.
 class ActionSource {
  public:
   virtual ~ActionSource() = default;
@@ -25,6 +46,8 @@ class ActionSource {
   // The delivery mask to step with (EnvIO::delivery), or nullptr for "deliver everything".
   virtual const uint8_t* Delivery() const { return nullptr; }
   virtual std::string Name() const = 0;  // "random policy", "checkpoint ... (greedy)"
+  // What the last Act() computed, or nullptr when the source has nothing to show (the random policy).
+  virtual const StepInsight* Insight() const { return nullptr; }
 };
 
 struct RenderOptions {

@@ -23,6 +23,7 @@
 
 #include "runner/heatmap.h"
 #include "runner/render_run.h"
+#include "runner/replay.h"
 
 namespace infobot::runner {
 
@@ -42,6 +43,14 @@ void EvalCheckpoint(const std::string& checkpoint, const std::string& scenario_t
 // training unless `greedy`. options.out_dir defaults to <run>/render.
 RenderResult RenderCheckpoint(const std::string& checkpoint, const std::string& scenario_target,
                               const std::vector<std::string>& params, bool greedy, RenderOptions options);
+
+// `infobot replay CHECKPOINT`: the trained policy plays options.episodes episodes on its run's
+// scenario (with `params`) or `scenario_target`, greedy or sampling as `greedy` says, else as the
+// run's evaluation.greedy, through the run's gate; writes replay.h's HTML viewer with the run's
+// config and the checkpoint's step in its header. options.out_file defaults to <run>/replay.html.
+ReplayResult ReplayCheckpoint(const std::string& checkpoint, const std::string& scenario_target,
+                              const std::vector<std::string>& params, std::optional<bool> greedy,
+                              ReplayOptions options);
 
 // `infobot heatmap CHECKPOINT`: plays `episodes` evaluation episodes like EvalCheckpoint and writes
 // the decision-state maps of heatmap.h (per-cell mean KL and visits, the KL per kind of cell) into

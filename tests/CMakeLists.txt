@@ -89,6 +89,11 @@ add_test(NAME cli:quick-check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/quick
                                            ${PROJECT_SOURCE_DIR} "${CMAKE_BUILD_TYPE}")
 set_tests_properties(cli:quick-check PROPERTIES LABELS "cli" TIMEOUT 600)
 
+# `infobot replay` per scenario family and report.html, opened in headless Chromium.
+add_test(NAME cli:replay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_test.sh $<TARGET_FILE:infobot>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli:replay PROPERTIES LABELS "cli" TIMEOUT 600)
+
 add_test(NAME cli:docs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/docs_test.sh $<TARGET_FILE:infobot>
                                     ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli:docs PROPERTIES LABELS "cli")

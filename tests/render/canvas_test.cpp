@@ -36,6 +36,32 @@ TEST_CASE("render: the canvas maps world coordinates (y up) and fills shapes", "
   CHECK(rgb[2] == 255);  // a corner stays white
 }
 
+TEST_CASE("render: a recording canvas lists each primitive in pixels, as the viewer redraws it", "[render]") {
+  render::Canvas c(100, 50);
+  c.SetView(-1, -1, 1, 1);  // 25 px per unit, the origin at pixel (50, 25)
+  std::vector<std::string> cmds;
+  c.Clear({1, 1, 1});  // not recorded yet
+  c.Record(&cmds);
+  c.Clear({1, 0.5, 0});
+  c.Circle(0.5, 0.5, 0.2, {1, 0, 0}, 0.25);
+  c.CircleOutline(0, 0, 1, {0, 0, 1}, 1.5);
+  c.Rect(-1, -1, 0, 0, {0, 1, 0});
+  c.Line(-1, 0, 1, 0, {0, 0, 0}, 2, true);
+  c.Text(0, 0, "a \"b\"", 12, {0.2, 0.2, 0.2});
+  c.TextPx(3, 4.04, "m", 9, {0, 0, 0});
+  c.Record(nullptr);
+  c.Circle(0, 0, 1, {0, 0, 0});  // not recorded any more
+  const std::vector<std::string> want = {
+      R"(["C","#ff8000"])",
+      R"(["c",62.5,12.5,5,"#ff0000",0.25])",
+      R"(["o",50,25,25,"#0000ff",1.5,1])",
+      R"(["p",[25,50,50,50,50,25,25,25],"#00ff00",1])",
+      R"(["l",25,25,75,25,"#000000",2,1])",
+      R"(["t",50,25,"a \"b\"",12,"#333333",1])",
+      R"(["t",3,4,"m",9,"#000000",0])"};
+  CHECK(cmds == want);
+}
+
 TEST_CASE("render: PNG and GIF files; unwritable paths are named", "[render]") {
   const auto dir = std::filesystem::temp_directory_path() / "infobot_render_test";
   std::filesystem::create_directories(dir);

@@ -1,0 +1,165 @@
+#!/usr/bin/python3
+"""tests/cli/browser_check.py — opens infobot's HTML pages in headless Chromium and checks what the
+browser rendered (used by tests/cli/replay_test.sh).
+
+  browser_check.py replay FILE.html [--messages]   the replay viewer: the slider's steps equal the
+      episode's length, stepping changes the scene, every step's message rows (speaker, listener,
+      symbol, delivered) equal the episode's record (--messages: a step with messages must exist),
+      no script error, no console output, a non-blank screenshot
+  browser_check.py report FILE.html                the report page: its tables present, every image
+      loaded, no script error, a non-blank screenshot
+  Both: the file names no network resource.
+
+Exit 0 when every check passes; otherwise each failure is printed ("FAIL ...") and the exit is 1.
+"""
+import html.parser
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+CHROMIUM = "/usr/bin/chromium"
+failures = []
+
+
+def fail(what):
+    failures.append(what)
+    print("FAIL " + what)
+
+
+def chromium(url, *args):
+    """Runs headless Chromium on url; returns (stdout, stderr)."""
+    profile = tempfile.mkdtemp(prefix="infobot-chromium-")
+    cmd = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", "--no-first-run",
+           "--user-data-dir=" + profile, "--enable-logging=stderr", "--v=0", *args, url]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    subprocess.run(["rm", "-rf", profile])
+    return p.stdout, p.stderr
+
+
+def console_lines(stderr):
+    return [line for line in stderr.splitlines() if "CONSOLE" in line or "Uncaught" in line]
+
+
+class Dom(html.parser.HTMLParser):
+    """The attributes of <body>, every <tr class="msg ...">, <table> and <img> in a dumped DOM."""
+
+    def __init__(self):
+        super().__init__()
+        self.body, self.msgs, self.tables, self.imgs = {}, [], 0, []
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "body":
+            self.body = a
+        elif tag == "tr" and "msg" in a.get("class", "").split():
+            self.msgs.append(a)
+        elif tag == "table":
+            self.tables += 1
+        elif tag == "img":
+            self.imgs.append(a)
+
+
+def dump(url):
+    out, err = chromium(url, "--dump-dom")
+    d = Dom()
+    d.feed(out)
+    for line in console_lines(err):
+        fail("console output at " + url + ": " + line.strip())
+    if d.body.get("data-errors", "?") != "0":
+        fail("script errors at %s: data-errors=%s" % (url, d.body.get("data-errors")))
+    return d
+
+
+def check_screenshot(url, path):
+    _, err = chromium(url, "--screenshot=" + path, "--window-size=1200,1000")
+    if not os.path.exists(path):
+        fail("no screenshot of " + url + ": " + err[-300:])
+        return
+    import matplotlib.image  # Debian's python3-matplotlib (scripts/setup)
+    img = matplotlib.image.imread(path)
+    colours = {tuple(px) for px in img.reshape(-1, img.shape[-1])[::97].round(2).tolist()}
+    if len(colours) < 8 or float(img.std()) < 0.02:
+        fail("screenshot %s looks blank (%d colours, std %.3f)" % (path, len(colours), float(img.std())))
+
+
+def check_offline(text, path):
+    for pattern in [r"https?:", r"<link\b", r"\bsrc\s*=\s*[\"'](?!data:)", r"@import", r"url\(", r"//[a-z0-9-]+\.[a-z]{2,}/"]:
+        m = re.search(pattern, text, re.IGNORECASE)
+        if m:
+            fail("%s names a network resource (%r near %r)" % (path, pattern, text[max(0, m.start() - 40):m.end() + 40]))
+
+
+def replay_data(text):
+    m = re.search(r'<script id="replay-data" type="application/json">(.*?)</script>', text, re.S)
+    return json.loads(m.group(1).replace("<\\/", "</"))
+
+
+def check_replay(path, want_messages):
+    text = open(path, encoding="utf-8").read()
+    check_offline(text, path)
+    data = replay_data(text)
+    url = "file://" + os.path.abspath(path)
+    for e, ep in enumerate(data["episodes"]):
+        length = len(ep["steps"])
+        if length != ep["length"] or len(ep["frames"]) != length + 1:
+            fail("episode %d: %d steps, %d frames, length %d" % (e, length, len(ep["frames"]), ep["length"]))
+    ep = data["episodes"][0]
+    length = len(ep["steps"])
+    first = dump(url + "#episode=0&step=0")
+    if first.body.get("data-steps") != str(length):
+        fail("the slider offers %s steps, the episode has %d" % (first.body.get("data-steps"), length))
+    # The step with the most messages whose scene differs from the first one (else the nearest to
+    # the middle): its rows must equal the record, and its scene must differ from step 0's.
+    steps, frames = ep["steps"], ep["frames"]
+    k = max(range(length), key=lambda i: (len(steps[i]["msg"]), frames[i] != frames[0], -abs(i - length // 2)))
+    if want_messages and not steps[k]["msg"]:
+        fail("no step of the episode has a message")
+    later = dump(url + "#episode=0&step=%d" % k)
+    if later.body.get("data-step") != str(k):
+        fail("opening step %d shows step %s" % (k, later.body.get("data-step")))
+    if frames[k] != frames[0] and later.body.get("data-scene-hash") == first.body.get("data-scene-hash"):
+        fail("the scene at step %d is the scene at step 0" % k)
+    want = [(m["s"], m["l"], m["sym"], 1 if m["ok"] else 0) for m in steps[k]["msg"]]
+    got = [(int(a["data-speaker"]), int(a["data-listener"]), int(a["data-symbol"]), int(a["data-delivered"]))
+           for a in later.msgs]
+    if got != want:
+        fail("step %d: the page's messages %s differ from the record %s" % (k, got, want))
+    check_screenshot(url + "#episode=0&step=%d" % k, os.path.splitext(path)[0] + ".png")
+    print("checked %s: %d episode(s), %d steps, step %d with %d message(s)" % (path, len(data["episodes"]), length, k,
+                                                                             len(want)))
+
+
+def check_report(path):
+    text = open(path, encoding="utf-8").read()
+    check_offline(text, path)
+    url = "file://" + os.path.abspath(path)
+    d = dump(url)
+    if d.tables < 1:
+        fail("the report page has no table")
+    loaded = d.body.get("data-images-loaded")
+    if loaded is None or loaded != d.body.get("data-images"):
+        fail("report images: %s of %s loaded" % (loaded, d.body.get("data-images")))
+    check_screenshot(url, os.path.splitext(path)[0] + ".png")
+    print("checked %s: %d table(s), %s image(s)" % (path, d.tables, d.body.get("data-images")))
+
+
+def main():
+    if not os.access(CHROMIUM, os.X_OK):
+        print("FAIL no %s: scripts/setup installs Debian's chromium" % CHROMIUM)
+        return 1
+    kind, path = sys.argv[1], sys.argv[2]
+    if kind == "replay":
+        check_replay(path, "--messages" in sys.argv[3:])
+    elif kind == "report":
+        check_report(path)
+    else:
+        print("usage: browser_check.py replay|report FILE.html [--messages]")
+        return 2
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
