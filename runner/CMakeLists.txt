@@ -29,6 +29,7 @@ add_library(infobot_runner STATIC
   heatmap.cpp
   run_files.cpp
   report.cpp
+  report_html.cpp
   compare.cpp
   launcher.cpp
   process.cpp

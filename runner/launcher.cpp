@@ -22,6 +22,7 @@
 #include "core/error.h"
 #include "runner/process.h"
 #include "runner/report.h"
+#include "runner/report_html.h"
 #include "runner/run_files.h"
 
 namespace infobot::runner {
@@ -429,6 +430,7 @@ void ReportAndPlot(const fs::path& root, const LaunchOptions& o, std::ostream& o
     else
       out << "plots skipped (scripts/plot needs Debian's python3-matplotlib: scripts/setup installs it)\n";
   }
+  out << "wrote " << WriteReportHtml(root.string(), rep.markdown) << " (the tables and plots in one page)\n";
 }
 
 }  // namespace

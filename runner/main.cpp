@@ -30,6 +30,7 @@
 #include "runner/launcher.h"
 #include "runner/process.h"
 #include "runner/render_run.h"
+#include "runner/report_html.h"
 #include "runner/report.h"
 #include "runner/run_files.h"
 #include "runner/train_run.h"
@@ -247,6 +248,7 @@ void Report(const std::string& dir, const std::string& plot_script) {
   std::cout.flush();
   if (infobot::runner::RunProgram({"/usr/bin/python3", plot_script, dir}, /*quiet=*/false) != 0)
     std::cerr << "infobot: plots skipped (scripts/plot needs Debian's python3-matplotlib: scripts/setup installs it)\n";
+  std::cout << "wrote " << infobot::runner::WriteReportHtml(dir, r.markdown) << " (the tables and plots in one page)\n";
 }
 
 // `infobot render` with the random policy: TARGET is required, the output folder defaults to

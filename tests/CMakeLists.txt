@@ -18,6 +18,7 @@ add_executable(infobot_core_tests
   scenarios/conformance_test.cpp
   runner/experiment_test.cpp
   runner/report_test.cpp
+  runner/report_html_test.cpp
   runner/sweep_test.cpp
   runner/compare_test.cpp
   gridworld/tmaze_test.cpp

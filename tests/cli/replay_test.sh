@@ -59,4 +59,10 @@ rc=$?
 "$bin" replay runs/replay_test/grid/seed-0/checkpoints/missing.pt >m.out 2>m.err
 [ $? = 1 ] && grep -q "no checkpoint at" m.err && ok replay-missing || bad replay-missing m.err
 
+# report.html: the tables, the plots embedded, the replay written above linked; opened in the browser.
+if "$bin" report runs/replay_test >rep.out 2>rep.err && grep -q "wrote runs/replay_test/report.html" rep.out &&
+   grep -q 'href="grid/seed-0/replay.html"' runs/replay_test/report.html; then ok report-html; else bad report-html rep.out rep.err; fi
+grep -q "report.html" run.out && ok run-writes-report-html || bad run-writes-report-html run.out
+check_page browser-report report runs/replay_test/report.html
+
 exit $fail
