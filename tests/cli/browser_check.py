@@ -48,7 +48,7 @@ class Dom(html.parser.HTMLParser):
 
     def __init__(self):
         super().__init__()
-        self.body, self.msgs, self.tables, self.imgs = {}, [], 0, []
+        self.body, self.msgs, self.tables, self.imgs, self.slider = {}, [], 0, [], {}
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
@@ -60,6 +60,8 @@ class Dom(html.parser.HTMLParser):
             self.tables += 1
         elif tag == "img":
             self.imgs.append(a)
+        elif tag == "input" and a.get("id") == "slider":
+            self.slider = a
 
 
 def dump(url):
@@ -109,8 +111,10 @@ def check_replay(path, want_messages):
     ep = data["episodes"][0]
     length = len(ep["steps"])
     first = dump(url + "#episode=0&step=0")
-    if first.body.get("data-steps") != str(length):
-        fail("the slider offers %s steps, the episode has %d" % (first.body.get("data-steps"), length))
+    offered = int(first.slider.get("max", -1)) - int(first.slider.get("min", 0)) + 1
+    if offered != length or first.body.get("data-steps") != str(length):
+        fail("the slider offers %d steps (data-steps %s), the episode has %d" % (offered, first.body.get("data-steps"),
+                                                                                length))
     # The step with the most messages whose scene differs from the first one (else the nearest to
     # the middle): its rows must equal the record, and its scene must differ from step 0's.
     steps, frames = ep["steps"], ep["frames"]
@@ -122,6 +126,13 @@ def check_replay(path, want_messages):
         fail("opening step %d shows step %s" % (k, later.body.get("data-step")))
     if frames[k] != frames[0] and later.body.get("data-scene-hash") == first.body.get("data-scene-hash"):
         fail("the scene at step %d is the scene at step 0" % k)
+    # Stepping with the buttons: forward k + 1 times and back once lands on step k, its scene.
+    stepped = dump(url + "#episode=0&step=0&press=" + ",".join(["next"] * (k + 1) + ["prev"]))
+    expect = max(0, min(k + 1, length - 1) - 1)  # the slider stops at the last step
+    if stepped.body.get("data-step") != str(expect):
+        fail("next x %d, prev: step %s, expected %d" % (k + 1, stepped.body.get("data-step"), expect))
+    elif expect == k and stepped.body.get("data-scene-hash") != later.body.get("data-scene-hash"):
+        fail("stepping to step %d shows another scene than opening it" % k)
     want = [(m["s"], m["l"], m["sym"], 1 if m["ok"] else 0) for m in steps[k]["msg"]]
     got = [(int(a["data-speaker"]), int(a["data-listener"]), int(a["data-symbol"]), int(a["data-delivered"]))
            for a in later.msgs]

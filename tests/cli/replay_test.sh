@@ -49,6 +49,14 @@ for family in particles grid atari control; do
   check_page "browser-replay-$family" replay "$family.html" "${extra[@]}"
 done
 
+# The checker itself fails a broken page: a script error, and a page that fetches from the network.
+sed 's/^function drawFrame(indices) {$/function drawFrame(indices) { noSuchFunction();/' grid.html >broken.html
+/usr/bin/python3 "$src/tests/cli/browser_check.py" replay broken.html >broken.check 2>&1
+[ $? = 1 ] && grep -q "script errors" broken.check && ok checker-sees-script-errors || bad checker-sees-script-errors broken.check
+sed 's|<title>infobot replay</title>|<title>infobot replay</title><link rel="stylesheet" href="https://cdn.example.org/x.css">|' grid.html >online.html
+/usr/bin/python3 "$src/tests/cli/browser_check.py" replay online.html >online.check 2>&1
+[ $? = 1 ] && grep -q "names a network resource" online.check && ok checker-sees-network || bad checker-sees-network online.check
+
 # The default file is <run>/replay.html; an existing file is kept without --force.
 "$bin" replay runs/replay_test/grid/seed-0/checkpoints/latest.pt >d.out 2>d.err &&
   [ -s runs/replay_test/grid/seed-0/replay.html ] && ok replay-default-file || bad replay-default-file d.out d.err
