@@ -106,6 +106,7 @@ std::string RecordReplay(const scenarios::ScenarioPtr& scenario, const ReplayOpt
     return table.Frame(cmds);
   };
   Json episodes = Json::array();
+  Json gate = nullptr;  // {"filters", "tau"} of the listener gate the actor reports, if any
   for (int e = 0; e < o.episodes; ++e) {
     env->Reset(io);
     o.actor->EpisodeStart();
@@ -119,6 +120,8 @@ std::string RecordReplay(const scenarios::ScenarioPtr& scenario, const ReplayOpt
       const bool terminated = env->Step(io);
       for (float r : reward) ret += r / info.num_agents();
       ep["steps"].push_back(StepJson(info, *o.actor, chosen, chosen_c, reward, labels));
+      const StepInsight* in = o.actor->Insight();
+      if (in && !in->messages.empty()) gate = {{"filters", in->gated}, {"tau", in->tau}};
       ep["frames"].push_back(frame());
       if (terminated) break;
     }
@@ -138,6 +141,7 @@ std::string RecordReplay(const scenarios::ScenarioPtr& scenario, const ReplayOpt
                {"labels", {{"names", info.label_names}, {"values", info.label_values}}},
                {"metric_names", info.metric_names},
                {"max_steps", info.max_episode_steps},
+               {"gate", gate},
                {"episodes", std::move(episodes)}};
   const std::string tail = rest.dump(-1, ' ', false, Json::error_handler_t::replace);
   return "{\"cmds\":" + table.Text() + "," + tail.substr(1);

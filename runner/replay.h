@@ -34,7 +34,7 @@ struct ReplayResult {
 };
 
 // The page's data (what replay.html reads from its inline JSON), as text: {"cmds": [the distinct
-// drawing commands], "header", "agents", "labels", "episodes": [{"frames": [[command index...]
+// drawing commands], "header", "agents", "labels", "gate" ({"filters", "tau"} or null), "episodes": [{"frames": [[command index...]
 // per state, length + 1 of them], "steps": [{"r", "a", "msg", "lab"} per step], "return",
 // "length", "metrics"}]}. ConfigError when the scenario cannot draw itself (path "TARGET").
 std::string RecordReplay(const scenarios::ScenarioPtr& scenario, const ReplayOptions& options, ReplayResult* result);

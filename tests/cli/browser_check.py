@@ -99,6 +99,23 @@ def replay_data(text):
     return json.loads(m.group(1).replace("<\\/", "</"))
 
 
+def check_messages(data, e, ep):
+    """The record's messages against its own actions and the gate's rule: the symbol a listener
+    hears at step t is what its speaker uttered at step t - 1, and a gate delivers exactly the
+    messages whose KL against the habit exceeds tau (without a gate, every message)."""
+    gate = data.get("gate") or {"filters": False, "tau": 0}
+    for t, step in enumerate(ep["steps"]):
+        for m in step["msg"]:
+            utt = data["agents"][m["s"]]["utterance"]
+            if m["s"] == m["l"]:
+                fail("episode %d step %d: agent %d hears itself" % (e, t, m["l"]))
+            elif t > 0 and utt >= 0 and ep["steps"][t - 1]["a"][m["s"]]["d"][utt] != m["sym"]:
+                fail("episode %d step %d: %d hears %d from %d, who said %d" % (e, t, m["l"], m["sym"], m["s"],
+                                                                          ep["steps"][t - 1]["a"][m["s"]]["d"][utt]))
+            if m["ok"] != (not gate["filters"] or m["kl"] > gate["tau"]):
+                fail("episode %d step %d: message %s breaks the gate's rule (tau %s)" % (e, t, m, gate["tau"]))
+
+
 def check_replay(path, want_messages):
     text = open(path, encoding="utf-8").read()
     check_offline(text, path)
@@ -108,6 +125,7 @@ def check_replay(path, want_messages):
         length = len(ep["steps"])
         if length != ep["length"] or len(ep["frames"]) != length + 1:
             fail("episode %d: %d steps, %d frames, length %d" % (e, length, len(ep["frames"]), ep["length"]))
+        check_messages(data, e, ep)
     ep = data["episodes"][0]
     length = len(ep["steps"])
     first = dump(url + "#episode=0&step=0")
