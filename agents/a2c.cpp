@@ -41,7 +41,7 @@ UpdateStats A2C::Update() {
   UpdateStats stats;
   BeginUpdate();
   const int T = options_.n_steps, N = io_.rows(), A = env_.info().num_agents();
-  const float gamma = static_cast<float>(common_.gamma), beta = static_cast<float>(common_.beta);
+  const float gamma = static_cast<float>(common_.gamma), beta = static_cast<float>(Beta());
   const size_t R = static_cast<size_t>(T) * N;
   rewards_.assign(R, 0.f);
   dones_.assign(R, 0.f);

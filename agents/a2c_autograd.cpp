@@ -100,7 +100,7 @@ class A2C::AutogradBackend : public A2C::Backend {
     a.CheckFinite(value_loss, "the value loss");
     a.CheckFinite(kl, "the bottleneck KL");
     const CommonOptions& c = a.common_;
-    auto loss = policy_loss + c.value_coef * value_loss - c.entropy_coef * entropy + c.beta * kl;
+    auto loss = policy_loss + c.value_coef * value_loss - c.entropy_coef * entropy + a.Beta() * kl;
     if (a.extension_) {
       for (const auto& term : a.extension_->Terms(out)) {
         a.CheckFinite(term.value, term.what.c_str());

@@ -90,7 +90,7 @@ class A2C::KernelBackend : public A2C::Backend {
     float* grads = a2c_.flat_grads_.data_ptr<float>();
     std::fill(grads, grads + a2c_.flat_grads_.numel(), 0.f);
     const CommonOptions& c = a2c_.common_;
-    return ws_.Backward(net_, returns, {c.value_coef, c.entropy_coef, c.beta});
+    return ws_.Backward(net_, returns, {c.value_coef, c.entropy_coef, a2c_.Beta()});
   }
 
  private:

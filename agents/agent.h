@@ -60,6 +60,9 @@ class Agent {
   // agent.goal's value-buffer goal, before the first update (MakeAgent sets it); the default
   // refuses (ConfigError at /agent/goal naming the algorithm).
   virtual void SetGoalProvider(std::shared_ptr<ValueBufferGoal> provider);
+  // The run's budget in env steps, which the schedules (beta_warmup) are fractions of; the run
+  // loop sets it before the first update. The default ignores it (nothing scheduled).
+  virtual void SetBudget(int64_t env_steps) { (void)env_steps; }
 };
 
 }  // namespace infobot::agents

@@ -1,6 +1,7 @@
 // agents/goal_filter.h — the extension point through which comm/ changes what a policy hears.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,6 +20,8 @@ class GoalFilter {
   // goal: [N, G] -> [N, G]. `count` = false for calls that should not enter the statistics.
   virtual torch::Tensor Apply(PolicyImpl& policy, const torch::Tensor& obs, const torch::Tensor& goal,
                               const torch::Tensor& hidden, bool count = true) = 0;
+  // The trainer's env steps before each use, for filters on a schedule (the gate's warm-up).
+  virtual void SetStep(int64_t env_steps) { (void)env_steps; }
   // The statistics' names (fixed), and their values since the last call (then reset).
   virtual std::vector<std::string> StatNames() const = 0;
   virtual std::vector<double> TakeStats() = 0;

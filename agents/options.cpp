@@ -130,6 +130,8 @@ Json AgentConfig::ToJson() const {
   j["options"] = options.ToJson();
   j["comm"] = Json{{"mode", comm.mode}};
   if (comm.mode == "gate") j["comm"]["tau"] = comm.tau;
+  if (comm.gate_warmup != 0) j["comm"]["gate_warmup"] = comm.gate_warmup;
+  if (comm.tau_warmup != 0) j["comm"]["tau_warmup"] = comm.tau_warmup;
   if (comm.signal_coef != 0) j["comm"]["signal_coef"] = comm.signal_coef;
   if (comm.differentiable) j["comm"]["differentiable"] = true;
   if (comm.predict_goal != 0) j["comm"]["predict_goal"] = comm.predict_goal;
@@ -177,6 +179,8 @@ AgentConfig AgentConfig::FromJson(const Json& j, const std::string& path) {
     c.comm.signal_coef = q.Float("signal_coef", c.comm.signal_coef, 0.0, 100.0);
     c.comm.differentiable = q.Bool("differentiable", c.comm.differentiable);
     c.comm.predict_goal = q.Float("predict_goal", c.comm.predict_goal, 0.0, 100.0);
+    c.comm.gate_warmup = q.Float("gate_warmup", c.comm.gate_warmup, 0.0, 1.0);
+    c.comm.tau_warmup = q.Float("tau_warmup", c.comm.tau_warmup, 0.0, 1.0);
     const std::string aids = Capable(&AlgorithmSpec::comm_aids, false);
     if (c.comm.predict_goal != 0 && !spec.comm_aids)
       throw ConfigError(q.PathOf("predict_goal"), "goal prediction is implemented for " + aids + " only (algorithm is \"" +
@@ -197,6 +201,9 @@ AgentConfig AgentConfig::FromJson(const Json& j, const std::string& path) {
                                               " only (algorithm is \"" + c.algorithm + "\")");
     if (q.Has("tau") && c.comm.mode != "gate")
       throw ConfigError(q.PathOf("tau"), "tau is the gate's threshold; it needs \"mode\": \"gate\"");
+    for (const char* key : {"gate_warmup", "tau_warmup"})
+      if (q.Has(key) && c.comm.mode != "gate")
+        throw ConfigError(q.PathOf(key), std::string(key) + " schedules the gate; it needs \"mode\": \"gate\"");
     q.Finish();
   }
   if (c.network.critic == "central" && !spec.central_critic)

@@ -58,10 +58,16 @@ struct NetworkOptions {
   static NetworkOptions FromJson(const Json& j, const std::string& path);  // the defaults above
 };
 
+// beta's weight at `env_steps`: beta itself, or with `warmup` (a fraction of the run's budget
+// `budget` env steps) beta * min(1, env_steps / (warmup * budget)), a linear rise from 0.
+double ScheduledBeta(double beta, double warmup, int64_t budget, int64_t env_steps);
+
 struct CommonOptions {
   uint64_t seed = 0;
   double gamma = 0.99;
   double beta = 0.01;          // KL weight (0: the paper's beta = 0 ablation)
+  double beta_warmup = 0.0;    // the fraction of the budget over which beta rises from 0 (0: constant)
+  int64_t budget = 0;          // the run's budget.env_steps (Agent::SetBudget), what beta_warmup is a fraction of
   double entropy_coef = 0.01;
   double value_coef = 0.5;
   double max_grad_norm = 0.5;
@@ -123,6 +129,8 @@ struct SACOptions {
   uint64_t seed = 0;
   double gamma = 0.99;
   double beta = 0.01;              // weight of the actor's bottleneck KL (network.bottleneck "kl")
+  double beta_warmup = 0.0;        // as CommonOptions::beta_warmup
+  int64_t budget = 0;              // as CommonOptions::budget
   double lr = 3e-4;                // Adam, for the actor and the temperature
   double q_lr = 3e-4;              // Adam, for the critics (Stable-Baselines3: 3e-4; CleanRL: 1e-3)
   double tau = 0.005;              // Polyak factor of the target critics
@@ -180,6 +188,12 @@ struct CommOptions {
   // predict_goal times its cross-entropy, computed on straight-through messages so that it also
   // trains the speakers to name their goal (comm/losses.h). 0 (default): off.
   double predict_goal = 0.0;
+  // Schedules, as fractions of the run's budget (budget.env_steps), so that communication can
+  // start before it is priced: with the gate, every present message is delivered for the first
+  // gate_warmup of the budget; tau rises linearly from 0 to tau over the first tau_warmup (after
+  // the gate's warm-up). 0 (default): the gate from the start, at tau.
+  double gate_warmup = 0.0;
+  double tau_warmup = 0.0;
 };
 
 // The "agent" block of an experiment file.

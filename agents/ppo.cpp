@@ -80,7 +80,7 @@ UpdateStats PPO::Update() {
   }
   const int T = options_.n_steps;
   const int64_t N = io_.rows();
-  const double gamma = common_.gamma, lambda = options_.gae_lambda, beta = common_.beta;
+  const double gamma = common_.gamma, lambda = options_.gae_lambda, beta = Beta();
   std::vector<torch::Tensor> obs, goal, eps, disc, cont, rewards, dones, starts, values, logps;
   const torch::Tensor h0 = hidden_.defined() ? hidden_.clone() : torch::Tensor();
   torch::Tensor last_done = torch::zeros({N});
@@ -202,7 +202,7 @@ UpdateStats PPO::Update() {
       CheckFinite(kl, "the bottleneck KL");
       stats.seconds_forward += Since(t0);
       t0 = Clock::now();
-      Step(policy_loss + common_.value_coef * value_loss - common_.entropy_coef * entropy + beta * kl);
+      Step(policy_loss + common_.value_coef * value_loss - common_.entropy_coef * entropy + Beta() * kl);
       stats.seconds_backward += Since(t0);
       pl_sum += policy_loss.item<double>();
       vl_sum += value_loss.item<double>();

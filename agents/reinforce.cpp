@@ -27,7 +27,7 @@ UpdateStats Reinforce::Update() {
   UpdateStats stats;
   BeginUpdate();
   const int64_t N = io_.rows();
-  const double gamma = common_.gamma, beta = common_.beta;
+  const double gamma = common_.gamma, beta = Beta();
   const int limit = env_.info().max_episode_steps;
 
   // 1. One complete episode per row: reset, then step until every instance has ended once.

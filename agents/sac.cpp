@@ -149,6 +149,7 @@ UpdateStats SAC::Update() {
     }
   }
   stats.filter_stats.emplace_back("alpha", alpha_);
+  if (options_.beta_warmup > 0) stats.filter_stats.emplace_back("beta", Beta());
   if (goal_provider_)
     for (const auto& kv : goal_provider_->Stats(env_steps_)) stats.filter_stats.push_back(kv);
   stats.update = ++updates_;
@@ -162,7 +163,7 @@ torch::Tensor SAC::CriticTarget(const ReplayBatch& b, const torch::Tensor& eps_z
   const auto next = actor_->forward(b.next_obs, b.goal, eps_z, eps_a);
   const auto next_q = std::get<0>(target_->forward(Input(b.next_obs, b.goal, next.action)).min(0));
   auto reward = b.reward;
-  if (actor_->has_bottleneck() && options_.beta > 0) reward = reward - options_.beta * actor_->KL(b.obs, b.goal);
+  if (actor_->has_bottleneck() && options_.beta > 0) reward = reward - Beta() * actor_->KL(b.obs, b.goal);
   return reward + options_.gamma * (1.0 - b.terminated) * (next_q - alpha_ * next.log_prob);
 }
 
@@ -178,7 +179,7 @@ torch::Tensor SAC::ActorLoss(const ReplayBatch& b, const torch::Tensor& eps_z, c
   *log_prob = pi.log_prob;
   *kl = pi.kl;
   auto loss = (alpha_ * pi.log_prob - q).mean();
-  if (actor_->has_bottleneck() && options_.beta > 0) loss = loss + options_.beta * pi.kl.mean();
+  if (actor_->has_bottleneck() && options_.beta > 0) loss = loss + Beta() * pi.kl.mean();
   return loss;
 }
 

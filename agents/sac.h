@@ -62,6 +62,9 @@ class SAC : public Agent {
   // The value-buffer goal (agent.goal); the networks must then be built for it (the factory does:
   // goal = a state). Before the first update.
   void SetGoalProvider(std::shared_ptr<ValueBufferGoal> provider) override;
+  void SetBudget(int64_t env_steps) override { options_.budget = env_steps; }
+  // beta on its schedule at the current env step (options.h ScheduledBeta).
+  double Beta() const { return ScheduledBeta(options_.beta, options_.beta_warmup, options_.budget, env_steps_); }
 
   // The pieces of a gradient step, with their noise explicit (tests hold them to hand
   // computations). eps_z: the bottleneck's noise [B, Z] (undefined without a bottleneck).

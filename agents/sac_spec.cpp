@@ -21,6 +21,8 @@ AlgorithmSpec Spec() {
   s.network.bottleneck = "none";
   s.options.Float("gamma", d.gamma, 0.0, 1.0, "discount factor")
       .Float("beta", d.beta, 0.0, 100.0, "weight of the actor's bottleneck KL (network.bottleneck \"kl\")")
+      .Float("beta_warmup", d.beta_warmup, 0.0, 1.0,
+             "fraction of the budget over which beta rises linearly from 0 (0: beta from the start)")
       .Float("lr", d.lr, 1e-8, 1.0, "Adam learning rate of the actor and the temperature")
       .Float("q_lr", d.q_lr, 1e-8, 1.0, "Adam learning rate of the critics (CleanRL: 1e-3)")
       .Float("tau", d.tau, 0.0, 1.0, "Polyak factor of the target critics")
@@ -47,6 +49,7 @@ SACOptions SACOptions::From(const scenarios::Params& p, uint64_t seed) {
   o.seed = seed;
   o.gamma = p.Float("gamma");
   o.beta = p.Float("beta");
+  o.beta_warmup = p.Float("beta_warmup");
   o.lr = p.Float("lr");
   o.q_lr = p.Float("q_lr");
   o.tau = p.Float("tau");

@@ -45,6 +45,7 @@ torch::Tensor Trainer::Filtered(const torch::Tensor& obs, const torch::Tensor& g
                                 bool count) {
   if (!filter_) return goal;
   torch::NoGradGuard no_grad;
+  filter_->SetStep(env_steps_);
   return filter_->Apply(*policy_, obs, goal, hidden, count);
 }
 
@@ -66,6 +67,7 @@ torch::Tensor Trainer::CurrentGoal() {
 torch::Tensor Trainer::CurrentFinalGoal() { return goal_provider_ ? CurrentGoal() : io_.FinalGoal(); }
 
 void Trainer::BeginUpdate() {
+  update_start_ = env_steps_;
   if (!goal_provider_) return;
   if (goal_provider_->Due(env_steps_)) {
     goal_provider_->Refresh([this](const torch::Tensor& states) {
@@ -173,6 +175,7 @@ void Trainer::UpdateBonus(UpdateStats* stats) {
 UpdateStats Trainer::Finish(UpdateStats s) {
   if (goal_provider_)
     for (const auto& kv : goal_provider_->Stats(env_steps_)) s.filter_stats.push_back(kv);
+  if (common_.beta_warmup > 0) s.filter_stats.emplace_back("beta", Beta());
   s.update = ++updates_;
   s.env_steps = env_steps_;
   s.episodes = episodes_;
@@ -180,6 +183,7 @@ UpdateStats Trainer::Finish(UpdateStats s) {
 }
 
 EvalResult Trainer::Evaluate(const scenarios::ScenarioPtr& scenario, const EvalOptions& options) const {
+  if (options.filter) options.filter->SetStep(env_steps_);  // a scheduled gate as it is now
   if (!goal_provider_) return agents::Evaluate(policy_, scenario, options);
   EvalOptions o = options;
   o.goal = goal_provider_->goal();  // the current choice, frozen for the evaluation

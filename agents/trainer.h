@@ -60,6 +60,10 @@ class Trainer : public Agent {
   void LoadCheckpoint(const std::string& path) override;
   // agents::Evaluate on this trainer's policy.
   EvalResult Evaluate(const scenarios::ScenarioPtr& scenario, const EvalOptions& options) const override;
+  void SetBudget(int64_t env_steps) override { common_.budget = env_steps; }
+  // This update's beta (common_.beta on its schedule at the update's first step, options.h
+  // ScheduledBeta): what both the modified reward and the loss weigh the KL by.
+  double Beta() const { return ScheduledBeta(common_.beta, common_.beta_warmup, common_.budget, update_start_); }
 
  protected:
   // Every parameter of the policy is a view into one flat buffer, and every gradient a view into
@@ -118,6 +122,7 @@ class Trainer : public Agent {
   torch::Tensor obs_, goal_, hidden_;  // the current observation and recurrent state
   torch::Tensor flat_params_, flat_grads_;
   int64_t env_steps_ = 0, updates_ = 0, episodes_ = 0;
+  int64_t update_start_ = 0;  // env_steps_ when this update began (BeginUpdate): the schedules' clock
   std::deque<EpisodeRecord> episode_log_;
 };
 

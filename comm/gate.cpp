@@ -1,13 +1,28 @@
 // comm/gate.cpp — see gate.h.
 #include "comm/gate.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 
 namespace infobot::comm {
 
-MessageGate::MessageGate(int blocks, double tau, bool filter) : blocks_(blocks), tau_(tau), filter_(filter) {
+MessageGate::MessageGate(int blocks, double tau, bool filter, int64_t open_steps, int64_t tau_ramp_steps)
+    : blocks_(blocks), tau_(tau), filter_(filter), open_steps_(open_steps), tau_ramp_steps_(tau_ramp_steps) {
   INFOBOT_CHECK(blocks >= 1);
   INFOBOT_CHECK(tau >= 0.0);
+  INFOBOT_CHECK(open_steps >= 0 && tau_ramp_steps >= 0);
+}
+
+std::vector<std::string> MessageGate::StatNames() const {
+  if (open_steps_ == 0 && tau_ramp_steps_ == 0) return {"comm_rate", "message_kl"};
+  return {"comm_rate", "message_kl", "gate_open", "gate_tau"};
+}
+
+double MessageGate::CurrentTau() const {
+  if (tau_ramp_steps_ == 0) return tau_;
+  const double into = static_cast<double>(std::max<int64_t>(0, step_ - open_steps_));
+  return tau_ * std::min(1.0, into / static_cast<double>(tau_ramp_steps_));
 }
 
 torch::Tensor MessageGate::Apply(agents::PolicyImpl& policy, const torch::Tensor& obs, const torch::Tensor& goal,
@@ -29,7 +44,7 @@ torch::Tensor MessageGate::Apply(agents::PolicyImpl& policy, const torch::Tensor
   // KL >= 0; rounding can make a negligible effect come out a hair below zero.
   last_kl_ = with_message.dist.KL(habit).view({K, N}).t().clamp_min(0.0).contiguous();  // [N, K]
   const auto present = g.abs().sum(-1) > 0;                               // [N, K]
-  const auto deliver = filter_ ? present.logical_and(last_kl_ > tau_) : present;
+  const auto deliver = filter_ && !Open() ? present.logical_and(last_kl_ > CurrentTau()) : present;
   if (count) {
     delivered_ += deliver.sum().item<double>();
     present_ += present.sum().item<double>();
@@ -40,7 +55,8 @@ torch::Tensor MessageGate::Apply(agents::PolicyImpl& policy, const torch::Tensor
 }
 
 std::vector<double> MessageGate::TakeStats() {
-  const std::vector<double> out = {present_ > 0 ? delivered_ / present_ : 0.0, present_ > 0 ? kl_sum_ / present_ : 0.0};
+  std::vector<double> out = {present_ > 0 ? delivered_ / present_ : 0.0, present_ > 0 ? kl_sum_ / present_ : 0.0};
+  if (open_steps_ > 0 || tau_ramp_steps_ > 0) out.insert(out.end(), {Open() ? 1.0 : 0.0, CurrentTau()});
   delivered_ = present_ = kl_sum_ = 0;
   return out;
 }

@@ -26,10 +26,18 @@ class MessageGate : public agents::GoalFilter {
  public:
   // filter = false measures without withholding (every present message is delivered): the
   // message-vs-habit KL of a run that always communicates.
-  MessageGate(int blocks, double tau, bool filter = true);
+  // With a schedule (env steps, CommOptions::gate_warmup / tau_warmup times the budget): every
+  // present message is delivered for the first `open_steps` (the KL still measured), then tau
+  // rises linearly from 0 over the next `tau_ramp_steps`; the statistics then add gate_open (1
+  // during the open warm-up) and gate_tau (the tau applied), per TakeStats() their last values.
+  MessageGate(int blocks, double tau, bool filter = true, int64_t open_steps = 0, int64_t tau_ramp_steps = 0);
   torch::Tensor Apply(agents::PolicyImpl& policy, const torch::Tensor& obs, const torch::Tensor& goal,
                       const torch::Tensor& hidden, bool count = true) override;
-  std::vector<std::string> StatNames() const override { return {"comm_rate", "message_kl"}; }
+  std::vector<std::string> StatNames() const override;
+  void SetStep(int64_t env_steps) override { step_ = env_steps; }
+  // The tau applied at the current step, and whether the gate is open (its warm-up).
+  double CurrentTau() const;
+  bool Open() const { return step_ < open_steps_; }
   std::vector<double> TakeStats() override;
 
   // The per-message KL(pi_k || pi_0) of the last Apply, [N, blocks] (for tests and analysis).
@@ -41,6 +49,7 @@ class MessageGate : public agents::GoalFilter {
   int blocks_;
   double tau_;
   bool filter_;
+  int64_t open_steps_ = 0, tau_ramp_steps_ = 0, step_ = 0;
   double delivered_ = 0, present_ = 0, kl_sum_ = 0;
   torch::Tensor last_kl_;
 };

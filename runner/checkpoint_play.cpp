@@ -129,8 +129,8 @@ void PolicyActor::Observe(const agents::PolicyOutput& out, const torch::Tensor& 
   const auto* gate = dynamic_cast<const comm::MessageGate*>(filter_.get());
   const int K = info_.agents[0].message_blocks;
   if (!gate || K <= 0 || !gate->last_kl().defined() || fixed_goal_.defined()) return;
-  insight_.gated = gate->filters();
-  insight_.tau = gate->tau();
+  insight_.gated = gate->filters() && !gate->Open();
+  insight_.tau = gate->CurrentTau();
   const int64_t V = heard.size(1) / K;
   const auto h = heard.view({A, K, V}), kept = delivered.view({A, K, V});
   for (int i = 0; i < A; ++i) {

@@ -17,6 +17,15 @@ namespace {
 
 int MessageBlocks(const scenarios::ScenarioPtr& s) { return s->info().agents[0].message_blocks; }
 
+// The listener gate of the experiment on `scenario`, with its schedule in env steps.
+std::shared_ptr<comm::MessageGate> Gate(const Experiment& e, const scenarios::ScenarioPtr& scenario) {
+  const auto& c = e.agent.comm;
+  const double budget = static_cast<double>(e.env_steps);
+  return std::make_shared<comm::MessageGate>(MessageBlocks(scenario), c.tau, /*filter=*/true,
+                                             static_cast<int64_t>(c.gate_warmup * budget),
+                                             static_cast<int64_t>(c.tau_warmup * budget));
+}
+
 }  // namespace
 
 bool Learns(const Experiment& e) { return agents::AlgorithmRegistry::Get().Find(e.agent.algorithm)->learns; }
@@ -34,9 +43,13 @@ std::unique_ptr<agents::Agent> MakeRunAgent(const Experiment& e, uint64_t seed, 
   if (e.agent.comm.mode == "off") env.WithholdMessages();  // before the agent's first Reset
   auto agent = agents::MakeAgent(env, e.agent, seed);
   auto* t = dynamic_cast<agents::Trainer*>(agent.get());
-  if (!t) return agent;  // the loader refuses these settings for algorithms that do not learn
+  if (!t) {  // the loader refuses these settings for algorithms that do not learn
+    agent->SetBudget(e.env_steps);
+    return agent;
+  }
+  agent->SetBudget(e.env_steps);  // what the schedules (beta_warmup, the gate's warm-up) are fractions of
   const auto& c = e.agent.comm;
-  if (c.mode == "gate") t->SetGoalFilter(std::make_shared<comm::MessageGate>(MessageBlocks(e.scenario), c.tau));
+  if (c.mode == "gate") t->SetGoalFilter(Gate(e, e.scenario));
   t->SetExtension(comm::CommLosses::Make(*t, c));  // signalling, the differentiable channel, goal prediction
   // An infobot bonus's frozen network reads what this policy reads (with agent.goal: a state as the goal).
   const int64_t rows = static_cast<int64_t>(env.num_envs()) * env.info().num_agents();
@@ -52,7 +65,7 @@ agents::EvalOptions EvalOptionsFor(const Experiment& e, const scenarios::Scenari
   o.withhold_messages = e.agent.comm.mode == "off";
   if (MeasuresComm(e, s)) {
     if (e.agent.comm.mode == "gate")
-      o.filter = std::make_shared<comm::MessageGate>(MessageBlocks(s), e.agent.comm.tau);
+      o.filter = Gate(e, s);  // on the run's schedule: Agent::Evaluate sets its step
     else
       o.filter = std::make_shared<comm::MessageGate>(MessageBlocks(s), 0.0, /*filter=*/false);
   }

@@ -41,6 +41,11 @@ RunMetrics::RunMetrics(const Experiment& e) {
   // temperature and the value-buffer goal's choice.
   std::vector<std::string> named;
   if (e.agent.comm.mode == "gate") named.insert(named.end(), {"comm_rate", "message_kl"});
+  if (e.agent.comm.mode == "gate" && (e.agent.comm.gate_warmup > 0 || e.agent.comm.tau_warmup > 0))
+    named.insert(named.end(), {"gate_open", "gate_tau"});  // the gate's schedule
+  const Json& options = e.agent.options.ToJson();
+  if (options.is_object() && options.contains("beta_warmup") && options["beta_warmup"].get<double>() > 0)
+    named.push_back("beta");  // beta on its schedule
   if (e.agent.comm.signal_coef > 0) named.push_back("utterance_info");
   if (e.agent.comm.predict_goal > 0) named.insert(named.end(), {"goal_prediction", "goal_accuracy"});
   if (e.agent.algorithm == "sac") named.push_back("alpha");  // the learned temperature

@@ -146,6 +146,49 @@ TEST_CASE("beta controls the KL: beta = 0 lets it grow, a large beta keeps it sm
   CHECK(free_kl > 5 * costly_kl);
 }
 
+TEST_CASE("beta_warmup: beta rises linearly from 0 over its share of the budget, and resumes on schedule", "[trainer]") {
+  CHECK(ScheduledBeta(0.5, 0.0, 0, 123) == 0.5);  // constant: no budget needed
+  CHECK(ScheduledBeta(0.5, 0.25, 1000, 0) == 0.0);
+  CHECK(ScheduledBeta(0.5, 0.25, 1000, 125) == Approx(0.25));
+  CHECK(ScheduledBeta(0.5, 0.25, 1000, 250) == 0.5);
+  CHECK(ScheduledBeta(0.5, 0.25, 1000, 900) == 0.5);
+  CHECK_THROWS_WITH(ScheduledBeta(0.5, 0.25, 0, 10), Catch::Contains("needs the run's budget"));
+  // A2C with beta 0.4 warmed up over half of a 400-step budget (8 envs x 5 steps = 40 per update):
+  // each update reports the beta of its first step.
+  auto make = [](uint64_t seed) {
+    auto s = std::make_unique<Setup>(seed);
+    A2COptions o;
+    o.common.seed = seed;
+    o.common.beta = 0.4;
+    o.common.beta_warmup = 0.5;
+    s->a2c = std::make_unique<A2C>(s->env, s->policy, o);
+    s->a2c->SetBudget(400);
+    return s;
+  };
+  auto a = make(3);
+  std::vector<double> betas;
+  for (int u = 0; u < 7; ++u) {
+    const auto st = a->a2c->Update();
+    REQUIRE(!st.filter_stats.empty());
+    CHECK(st.filter_stats.back().first == "beta");
+    betas.push_back(st.filter_stats.back().second);
+  }
+  const std::vector<double> want = {0.0, 0.08, 0.16, 0.24, 0.32, 0.4, 0.4};
+  REQUIRE(betas.size() == want.size());
+  for (size_t k = 0; k < want.size(); ++k) CHECK(betas[k] == Approx(want[k]));
+  // Saved after 2 updates and resumed, the schedule continues from the checkpoint's env steps.
+  auto b = make(3), c = make(3);
+  b->a2c->Update(), b->a2c->Update();
+  b->a2c->SaveCheckpoint(Tmp("beta.pt"));
+  const auto next = b->a2c->Update();
+  c->a2c->LoadCheckpoint(Tmp("beta.pt"));
+  const auto resumed = c->a2c->Update();
+  CHECK(resumed.filter_stats.back().second == Approx(0.16));
+  CHECK(resumed.policy_loss == next.policy_loss);
+  CHECK(resumed.kl == next.kl);
+  std::remove(Tmp("beta.pt").c_str());
+}
+
 TEST_CASE("the learned prior lowers the KL bound relative to N(0, I) on the same data", "[bottleneck]") {
   torch::manual_seed(11);
   BottleneckOptions o;

@@ -124,3 +124,42 @@ TEST_CASE("gate: A2C trains through it and reports the communication rate", "[co
   agents::PPO ppo(env, policy, p);
   CHECK_THROWS_WITH(ppo.SetGoalFilter(std::make_shared<comm::MessageGate>(1, 0.01)), Catch::Contains("a2c only"));
 }
+
+TEST_CASE("gate: the warm-up delivers every message, then tau rises linearly from 0", "[comm]") {
+  Rows r = MordatchRows();
+  torch::manual_seed(1);
+  agents::NetworkOptions net;
+  net.bottleneck = "none";
+  agents::Policy policy(r.shape, net);
+  {
+    torch::NoGradGuard ng;
+    for (auto& p : policy->named_parameters())
+      if (p.key().find("actor.0.weight") != std::string::npos) p.value().narrow(1, r.shape.obs_shape[0], 40).mul_(30.0);
+  }
+  // Open for 100 steps, then tau rises over 200 steps to 1e9 (which withholds everything).
+  comm::MessageGate gate(2, 1e9, /*filter=*/true, 100, 200);
+  CHECK(gate.StatNames() == std::vector<std::string>{"comm_rate", "message_kl", "gate_open", "gate_tau"});
+  gate.SetStep(99);
+  CHECK(gate.Open());
+  CHECK(torch::equal(gate.Apply(*policy, r.obs, r.goal, torch::Tensor()), r.goal));  // open: all delivered
+  auto st = gate.TakeStats();
+  CHECK(st[0] == 1.0);
+  CHECK(st[2] == 1.0);
+  CHECK(st[3] == 0.0);  // tau has not started rising
+  gate.SetStep(100);    // closed, tau 0: every message with an effect passes
+  CHECK(!gate.Open());
+  CHECK(gate.CurrentTau() == 0.0);
+  gate.SetStep(150);
+  CHECK(gate.CurrentTau() == Approx(0.25e9));
+  gate.SetStep(300);
+  CHECK(gate.CurrentTau() == 1e9);
+  gate.SetStep(5000);
+  CHECK(gate.CurrentTau() == 1e9);
+  CHECK(gate.Apply(*policy, r.obs, r.goal, torch::Tensor()).abs().sum().item<float>() == 0.f);
+  st = gate.TakeStats();
+  CHECK(st[0] == 0.0);
+  CHECK(st[2] == 0.0);
+  CHECK(st[3] == 1e9);
+  // Without a schedule the statistics stay the two they always were.
+  CHECK(comm::MessageGate(2, 0.1).StatNames().size() == 2);
+}

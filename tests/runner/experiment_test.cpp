@@ -147,6 +147,12 @@ TEST_CASE("bad experiment files: one clear message each", "[experiment]") {
       // 31. a gate threshold without the gate
       {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"comm": {"tau": 0.1}}})",
        "/agent/comm/tau: tau is the gate's threshold; it needs \"mode\": \"gate\""},
+      {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"comm": {"gate_warmup": 0.1}}})",
+       "/agent/comm/gate_warmup: gate_warmup schedules the gate; it needs \"mode\": \"gate\""},
+      {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"comm": {"mode": "gate", "tau_warmup": 2}}})",
+       "/agent/comm/tau_warmup: "},
+      {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"options": {"beta_warmup": 1.5}}})",
+       "/agent/options/beta_warmup: "},
       // 31c. the raw-kernel switch is a boolean
       {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"fast": "yes"}})", "/agent/fast: "},
       // 32. the gate with another trainer
