@@ -9,6 +9,7 @@ add_library(infobot_runner STATIC
   render_run.cpp
   heatmap.cpp
   run_files.cpp
+  tensorboard.cpp
   report.cpp
   compare.cpp
   launcher.cpp

@@ -164,27 +164,39 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   return out;
 }
 
+size_t ColumnIndex(const std::vector<std::string>& names, const std::string& name) {
+  size_t k = 0;
+  while (k < names.size() && names[k] != name) ++k;
+  return k;
+}
+
 // Keeps the header and the complete rows whose update column is <= keep (a torn last line, from a
-// process killed mid-write, has too few cells and is dropped).
-void CutCsv(const std::string& path, const std::vector<std::string>& columns, int64_t keep) {
+// process killed mid-write, has too few cells and is dropped). Returns the last kept row's step
+// (-1 without a kept row or a step).
+int64_t CutCsv(const std::string& path, const std::vector<std::string>& columns, int64_t keep) {
   std::ifstream in(path);
   std::string header, line, out;
-  if (!std::getline(in, header)) return;
+  if (!std::getline(in, header)) return -1;
   const std::vector<std::string> names = SplitCsv(header);
   if (names != columns) throw RuntimeError(path + ": its columns differ from this run's; start over with --force");
-  size_t update_col = 0;
-  while (update_col < names.size() && names[update_col] != "update") ++update_col;
+  const size_t update_col = ColumnIndex(names, "update"), step_col = ColumnIndex(names, "step");
   out = header + "\n";
   int line_no = 1;
+  int64_t last_step = -1;
   while (std::getline(in, line)) {
     ++line_no;
     const auto cells = SplitCsv(line);
     if (cells.size() != names.size() || update_col >= cells.size()) break;
     if (ParseCell(cells[update_col], path, line_no, "update") > static_cast<double>(keep)) break;
     out += line + "\n";
+    if (step_col < cells.size() && !cells[step_col].empty()) {
+      const double step = ParseCell(cells[step_col], path, line_no, "step");
+      if (step >= 0 && step < 9e18) last_step = static_cast<int64_t>(step);
+    }
   }
   in.close();
   WriteFileAtomic(path, out);
+  return last_step;
 }
 
 void CutJsonl(const std::string& path, int64_t keep) {
@@ -201,33 +213,61 @@ void CutJsonl(const std::string& path, int64_t keep) {
   WriteFileAtomic(path, out);
 }
 
+// Removes the events files in `dir` (a run started afresh).
+void RemoveEventsFiles(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (!tensorboard::IsEventsFileName(entry.path().filename().string())) continue;
+    if (!fs::remove(entry.path(), ec) && ec)
+      throw RuntimeError("cannot remove " + entry.path().string() + ": " + ec.message());
+  }
+}
+
 }  // namespace
 
 MetricsWriter::MetricsWriter(const std::string& dir, std::vector<std::string> columns, int64_t keep_until_update)
     : csv_((fs::path(dir) / "metrics.csv").string()),
       jsonl_((fs::path(dir) / "metrics.jsonl").string()),
       columns_(std::move(columns)) {
-  if (keep_until_update >= 0 && fs::exists(csv_)) {
-    CutCsv(csv_, columns_, keep_until_update);
+  const std::string tb_dir = (fs::path(dir) / "tb").string();
+  const bool resumed = keep_until_update >= 0 && fs::exists(csv_);
+  int64_t last_step = -1;
+  if (resumed) {
+    last_step = CutCsv(csv_, columns_, keep_until_update);
     if (fs::exists(jsonl_)) CutJsonl(jsonl_, keep_until_update);
   } else {
     std::string header;
     for (size_t i = 0; i < columns_.size(); ++i) header += (i ? "," : "") + columns_[i];
     WriteFileAtomic(csv_, header + "\n");
     WriteFileAtomic(jsonl_, "");
+    RemoveEventsFiles(tb_dir);
   }
+  tb_ = std::make_unique<tensorboard::EventsWriter>(tb_dir);
+  // TensorBoard reads every events file of the folder, oldest name first, so the older files'
+  // rows past the checkpoint, which this run writes again, would show twice. Its event accumulator
+  // (tensorboard/backend/event_processing/event_accumulator.py, _CheckForRestartAndMaybePurge and
+  // _Purge) drops, on a SessionLog START in a file whose file_version is >= 2, every event seen so
+  // far whose step is not smaller than the START's (it keeps `x.step < event.step`). The START is
+  // therefore at the step after the last kept row: the kept rows stay, the cut ones go. (The Rust
+  // data server reaches the same view without it: a tag's new value at step s preempts that tag's
+  // values at steps >= s, tensorboard/data/server/reservoir.rs.)
+  if (resumed) tb_->Write(tensorboard::SessionStartEvent(tensorboard::UnixSeconds(), last_step + 1));
 }
 
 void MetricsWriter::Write(const Json& row) {
   std::string line;
   Json j = Json::object();
+  std::vector<tensorboard::Scalar> scalars;
   for (size_t i = 0; i < columns_.size(); ++i) {
     if (i) line += ",";
     auto it = row.find(columns_[i]);
     if (it == row.end() || it->is_null()) continue;
     const double v = it->get<double>();
     line += FormatNumber(v);
-    if (std::isfinite(v)) j[columns_[i]] = *it;
+    if (!std::isfinite(v)) continue;
+    j[columns_[i]] = *it;
+    if (columns_[i] != "step") scalars.push_back({columns_[i], static_cast<float>(v)});
   }
   std::ofstream c(csv_, std::ios::app);
   c << line << "\n";
@@ -236,6 +276,9 @@ void MetricsWriter::Write(const Json& row) {
   l << j.dump() << "\n";
   l.flush();
   if (!c || !l) throw RuntimeError("cannot append to " + csv_ + " (is the disk full?)");
+  const auto step = row.find("step");
+  const int64_t s = step != row.end() && step->is_number() ? step->get<int64_t>() : 0;
+  tb_->Write(tensorboard::ScalarsEvent(tensorboard::UnixSeconds(), s, scalars));
 }
 
 MetricsTable ReadMetricsCsv(const std::string& path) {

@@ -9,15 +9,21 @@
 //   summary.json       {"status": "running" | "complete" | "interrupted" | "failed", "env_steps",
 //                      "updates", "wall_seconds", "final": {metric: value}} (atomic)
 //   log.txt            the run's own messages (stderr of its process)
+//   tb/                TensorBoard events files (events.out.tfevents.<unix-seconds>.<hostname>): each
+//                      metrics row's finite columns as scalars at its step; a resumed run starts a
+//                      new file that opens with a SessionLog START just after the last kept row
+//                      (`tensorboard --logdir runs/` shows the curves)
 //
 // No LibTorch here: the report and the launcher read these too.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/files.h"
 #include "core/json_reader.h"
+#include "runner/tensorboard.h"
 
 namespace infobot::runner {
 
@@ -57,19 +63,26 @@ double WallSecondsAt(const std::string& run_dir, int64_t update);
 // "running" with nobody holding the run's lock reads "interrupted (killed?)".
 std::string RunStatus(const std::string& run_dir);
 
-// Metrics files: a CSV with a fixed header and a JSON-lines twin.
+// Metrics files: a CSV with a fixed header, a JSON-lines twin and TensorBoard scalars (dir/tb/).
 class MetricsWriter {
  public:
-  // Opens (creating or appending to) dir/metrics.csv and dir/metrics.jsonl. With `keep_until_update`
-  // >= 0 the existing files are first cut to the rows whose "update" is <= that value (a resumed
-  // run rewrites what came after its checkpoint); with -1 they are started afresh.
+  // Opens (creating or appending to) dir/metrics.csv and dir/metrics.jsonl, and starts a new events
+  // file in dir/tb/. With `keep_until_update` >= 0 the existing files are first cut to the rows
+  // whose "update" is <= that value (a resumed run rewrites what came after its checkpoint) and the
+  // new events file opens with a SessionLog START at the step after the last kept row, which makes
+  // TensorBoard drop the older files' events from that step on; with -1 the CSV and JSON-lines
+  // files are started afresh and the old events files removed.
   MetricsWriter(const std::string& dir, std::vector<std::string> columns, int64_t keep_until_update);
-  // `row` holds a value (number) or null for each column name; missing names are empty.
+  // `row` holds a value (number) or null for each column name; missing names are empty. The events
+  // file gets one scalar per finite column but "step", at the row's "step", stamped with the clock.
   void Write(const Json& row);
+  // The events file this writer appends to.
+  const std::string& events_path() const { return tb_->path(); }
 
  private:
   std::string csv_, jsonl_;
   std::vector<std::string> columns_;
+  std::unique_ptr<tensorboard::EventsWriter> tb_;
 };
 
 // Reads metrics.csv into column -> values (NaN for empty cells).

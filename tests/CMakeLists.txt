@@ -20,6 +20,7 @@ add_executable(infobot_core_tests
   runner/report_test.cpp
   runner/sweep_test.cpp
   runner/compare_test.cpp
+  runner/tensorboard_test.cpp
   gridworld/tmaze_test.cpp
   gridworld/minigrid_test.cpp
   gridworld/generators_test.cpp
