@@ -28,6 +28,7 @@ add_library(infobot_runner STATIC
   render_run.cpp
   heatmap.cpp
   run_files.cpp
+  tensorboard.cpp
   report.cpp
   report_html.cpp
   compare.cpp
