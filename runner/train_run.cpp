@@ -164,16 +164,18 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
     const agents::UpdateStats stats = agent->Update();
     const int64_t steps = agent->env_steps();
     const bool last = steps >= e.env_steps;
-    if (stop && stop->load() && !last) {
-      ckpt.Save(*agent, wall());
-      WriteSummary(run_dir, "interrupted", steps, agent->updates(), wall(), last_row, matmul);
-      return 130;
-    }
+    const bool stopping = stop && stop->load() && !last;
     const bool do_eval = e.evaluates() && (last || Crossed(before, steps, e.eval_every));
     if (!(last || do_eval || Crossed(before, steps, e.log_every))) {
-      if (Crossed(before, steps, e.checkpoint_every)) ckpt.Save(*agent, wall());
+      if (stopping || Crossed(before, steps, e.checkpoint_every)) ckpt.Save(*agent, wall());
+      if (stopping) {
+        WriteSummary(run_dir, "interrupted", steps, agent->updates(), wall(), last_row, matmul);
+        return 130;
+      }
       continue;
     }
+    // A stop that lands on a logging update still writes its row (and its evaluation) before the
+    // checkpoint: the resumed run starts after this update, so its rows continue without a gap.
     // A metrics row: the update's columns, the evaluation's (empty between evaluations), the clock.
     Json row = Json::object();
     metrics.FromUpdate({stats, agents::Means(agent->episodes(), e.scenario->info().metric_names)}, &row);
@@ -192,7 +194,11 @@ int TrainRun(const std::string& run_dir, bool resume, const std::atomic<bool>* s
     for (auto it = last_eval.begin(); it != last_eval.end(); ++it) last_row[it.key()] = it.value();
     progress << "P " << steps << " " << e.env_steps << " " << row["sps"].get<double>() << " "
              << (row["return"].is_number() ? row["return"].get<double>() : std::nan("")) << std::endl;
-    if (last || Crossed(before, steps, e.checkpoint_every)) ckpt.Save(*agent, wall());
+    if (stopping || last || Crossed(before, steps, e.checkpoint_every)) ckpt.Save(*agent, wall());
+    if (stopping) {
+      WriteSummary(run_dir, "interrupted", steps, agent->updates(), wall(), last_row, matmul);
+      return 130;
+    }
   }
   if (!grounding.empty())
     WriteFileAtomic((fs::path(run_dir) / "grounding.md").string(),

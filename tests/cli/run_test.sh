@@ -215,6 +215,37 @@ rm -r stopped/cli_run/baseline/seed-0/checkpoints
 [ $rc = 1 ] && grep -q "but no checkpoint" s3.err && [ "$(wc -l <$metrics)" = "$rows" ] && ok resume-no-checkpoint ||
   bad "resume-no-checkpoint (exit $rc)" s3.out s3.err
 
+# 4b. Ctrl-C on an update that logs: its row is written before the checkpoint, so after --resume
+# the rows continue without a gap (every update logs here: 8 envs x 5 steps = 40).
+every=(--variant baseline --seeds 1 --out gapless --set budget.env_steps=400000 --set log.every=40
+       --set evaluation.every=0 --set checkpoint.every=400000)
+"$bin" run exp.json "${every[@]}" >g.out 2>g.err &
+pid=$!
+gm=gapless/cli_run/baseline/seed-0/metrics.csv
+for _ in $(seq 1 1200); do
+  [ -f $gm ] && [ "$(wc -l <$gm)" -gt 50 ] && break
+  sleep 0.05
+done
+kill -INT $pid
+wait $pid; rc=$?
+"$bin" run exp.json "${every[@]}" --resume --jobs 1 >g2.out 2>g2.err &
+pid=$!
+for _ in $(seq 1 1200); do
+  [ "$(wc -l <$gm)" -gt 200 ] && break
+  sleep 0.05
+done
+kill -INT $pid
+wait $pid
+gap=$($py - "$gm" <<'PY'
+import csv, sys
+steps = [int(float(r["step"])) for r in csv.DictReader(open(sys.argv[1]))]
+want = list(range(40, 40 * len(steps) + 1, 40))
+bad = [i for i, (a, b) in enumerate(zip(steps, want)) if a != b]
+print("none" if not bad else "row %d has step %d, expected %d" % (bad[0], steps[bad[0]], want[bad[0]]))
+PY
+)
+[ $rc = 130 ] && [ "$gap" = none ] && ok sigint-rows-gapless || bad "sigint-rows-gapless (exit $rc, $gap)" g.out g2.out
+
 # 5. A changed experiment is refused on --resume; --force starts over.
 "$bin" run exp.json --resume --set agent.options.lr=0.001 >c.out 2>c.err; rc=$?
 [ $rc = 2 ] && grep -q "differs from the experiment" c.err && ok resume-changed || bad resume-changed c.err
