@@ -40,7 +40,10 @@ class A2C::AutogradBackend : public A2C::Backend {
     cont_.push_back(c);
     starts_.push_back(t == 0 ? torch::zeros({N_}) : last_done_);
     a.io_.WriteActions(d, c);
-    const auto k = out.kl.to(torch::kFloat32).contiguous();
+    // What beta prices in the reward: the bottleneck KL, or the extension's action cost.
+    const bool actions = a.extension_ && a.extension_->PricesActions();
+    const auto cost = actions ? a.extension_->StepCost(*a.policy_, a.obs_, goal_in, a.hidden_, e, out) : out.kl;
+    const auto k = cost.to(torch::kFloat32).contiguous();
     std::copy(k.data_ptr<float>(), k.data_ptr<float>() + N_, kl);
   }
 
@@ -77,7 +80,7 @@ class A2C::AutogradBackend : public A2C::Backend {
     return next_value_.data_ptr<float>();
   }
 
-  // About 50 lines: the loss as the paper writes it, then the extension's terms.
+  // About 55 lines: the loss as the paper writes it, then the extension's terms.
   kernels::Losses Gradients(const float* returns, UpdateStats* stats) override {
     A2C& a = a2c_;
     const auto obs_seq = torch::stack(obs_), goal_seq = torch::stack(goal_), starts_seq = torch::stack(starts_);
@@ -100,11 +103,12 @@ class A2C::AutogradBackend : public A2C::Backend {
     a.CheckFinite(value_loss, "the value loss");
     a.CheckFinite(kl, "the bottleneck KL");
     const CommonOptions& c = a.common_;
-    auto loss = policy_loss + c.value_coef * value_loss - c.entropy_coef * entropy + a.Beta() * kl;
+    const double beta = a.Beta(), kl_weight = a.extension_ && a.extension_->PricesActions() ? 0.0 : beta;
+    auto loss = policy_loss + c.value_coef * value_loss - c.entropy_coef * entropy + kl_weight * kl;
     if (a.extension_) {
       for (const auto& term : a.extension_->Terms(out)) {
         a.CheckFinite(term.value, term.what.c_str());
-        loss = loss + term.coef * term.value;
+        loss = loss + (term.times_beta ? term.coef * beta : term.coef) * term.value;
         if (!term.stat.empty()) stats->filter_stats.emplace_back(term.stat, term.value.item<double>());
       }
       for (auto& kv : a.extension_->Stats()) stats->filter_stats.push_back(std::move(kv));

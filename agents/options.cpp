@@ -132,6 +132,7 @@ Json AgentConfig::ToJson() const {
   if (comm.mode == "gate") j["comm"]["tau"] = comm.tau;
   if (comm.gate_warmup != 0) j["comm"]["gate_warmup"] = comm.gate_warmup;
   if (comm.tau_warmup != 0) j["comm"]["tau_warmup"] = comm.tau_warmup;
+  if (comm.kl_cost != "latent") j["comm"]["kl_cost"] = comm.kl_cost;
   if (comm.signal_coef != 0) j["comm"]["signal_coef"] = comm.signal_coef;
   if (comm.differentiable) j["comm"]["differentiable"] = true;
   if (comm.predict_goal != 0) j["comm"]["predict_goal"] = comm.predict_goal;
@@ -181,6 +182,7 @@ AgentConfig AgentConfig::FromJson(const Json& j, const std::string& path) {
     c.comm.predict_goal = q.Float("predict_goal", c.comm.predict_goal, 0.0, 100.0);
     c.comm.gate_warmup = q.Float("gate_warmup", c.comm.gate_warmup, 0.0, 1.0);
     c.comm.tau_warmup = q.Float("tau_warmup", c.comm.tau_warmup, 0.0, 1.0);
+    c.comm.kl_cost = q.Choice("kl_cost", c.comm.kl_cost, {"latent", "action"});
     const std::string aids = Capable(&AlgorithmSpec::comm_aids, false);
     if (c.comm.predict_goal != 0 && !spec.comm_aids)
       throw ConfigError(q.PathOf("predict_goal"), "goal prediction is implemented for " + aids + " only (algorithm is \"" +
@@ -201,6 +203,12 @@ AgentConfig AgentConfig::FromJson(const Json& j, const std::string& path) {
                                               " only (algorithm is \"" + c.algorithm + "\")");
     if (q.Has("tau") && c.comm.mode != "gate")
       throw ConfigError(q.PathOf("tau"), "tau is the gate's threshold; it needs \"mode\": \"gate\"");
+    if (c.comm.kl_cost == "action" && !spec.comm_aids)
+      throw ConfigError(q.PathOf("kl_cost"), "the action-level KL cost is implemented for " + aids +
+                                                 " only (algorithm is \"" + c.algorithm + "\")");
+    if (c.comm.kl_cost == "action" && c.comm.mode == "off")
+      throw ConfigError(q.PathOf("kl_cost"), "\"action\" prices the messages a listener hears; \"mode\" is \"off\" "
+                                             "(use \"on\" or \"gate\")");
     for (const char* key : {"gate_warmup", "tau_warmup"})
       if (q.Has(key) && c.comm.mode != "gate")
         throw ConfigError(q.PathOf(key), std::string(key) + " schedules the gate; it needs \"mode\": \"gate\"");

@@ -194,6 +194,11 @@ struct CommOptions {
   // the gate's warm-up). 0 (default): the gate from the start, at tau.
   double gate_warmup = 0.0;
   double tau_warmup = 0.0;
+  // What beta prices (A2C): "latent", the bottleneck's KL(p(z|s,m) || q(z|s)) as everywhere else;
+  // "action", the paper's cost on actions, KL(pi(a|s,m) || pi_0(a|s)) per listener and step,
+  // pi_0 the habit (the same policy with every message withheld, detached): beta times it is
+  // subtracted from the reward and added to the loss, and the bottleneck's KL is not priced.
+  std::string kl_cost = "latent";
 };
 
 // The "agent" block of an experiment file.

@@ -29,6 +29,7 @@ struct LossTerm {
   torch::Tensor value;
   double coef = 0;
   std::string stat;  // "goal_prediction"
+  bool times_beta = false;  // the trainer multiplies coef by its beta (on its schedule)
 };
 
 class UpdateExtension {
@@ -42,6 +43,17 @@ class UpdateExtension {
   virtual std::vector<LossTerm> Terms(const PolicyOutput& out) = 0;
   // Statistics of this update that are not loss terms (reported after the terms').
   virtual std::vector<std::pair<std::string, double>> Stats() const { return {}; }
+  // True when beta prices the extension's per-step action cost instead of the bottleneck KL
+  // (comm/'s kl_cost "action"): the trainer subtracts beta * StepCost from each step's reward,
+  // weighs the terms marked times_beta by beta, and leaves the bottleneck's KL unpriced.
+  virtual bool PricesActions() const { return false; }
+  // With PricesActions(): the cost [N] of acting from `out`, the policy's output at obs, goal,
+  // hidden with bottleneck noise eps (no gradient).
+  virtual torch::Tensor StepCost(PolicyImpl& policy, const torch::Tensor& obs, const torch::Tensor& goal,
+                                 const torch::Tensor& hidden, const torch::Tensor& eps, const PolicyOutput& out) {
+    (void)policy, (void)obs, (void)goal, (void)hidden, (void)eps;
+    return out.kl;
+  }
 };
 
 }  // namespace infobot::agents

@@ -6,7 +6,8 @@
 namespace infobot::comm {
 
 std::shared_ptr<CommLosses> CommLosses::Make(agents::Trainer& trainer, const agents::CommOptions& options) {
-  if (options.signal_coef <= 0 && !options.differentiable && options.predict_goal <= 0) return nullptr;
+  const bool action_cost = options.kl_cost == "action";
+  if (options.signal_coef <= 0 && !options.differentiable && options.predict_goal <= 0 && !action_cost) return nullptr;
   std::shared_ptr<CommLosses> c(new CommLosses(trainer.info()));
   const auto& agents = c->info_.agents;
   c->utterance_component_ = agents.empty() ? -1 : agents[0].utterance_component;
@@ -33,7 +34,14 @@ std::shared_ptr<CommLosses> CommLosses::Make(agents::Trainer& trainer, const age
     trainer.AddHead("goal_predictor", c->predictor_.ptr());
     c->predict_coef_ = options.predict_goal;
   }
-  if (c->signal_coef_ == 0 && !c->differentiable_ && c->predict_coef_ == 0) return nullptr;
+  if (action_cost) {
+    for (const auto& a : c->info_.agents)
+      if (a.message_blocks <= 0)
+        throw ConfigError("/agent/comm/kl_cost", "\"action\" prices received messages; " + c->info_.name + "'s agent " +
+                                                     a.name + " receives none on its goal channel");
+    c->action_cost_ = true;
+  }
+  if (c->signal_coef_ == 0 && !c->differentiable_ && c->predict_coef_ == 0 && !c->action_cost_) return nullptr;
   return c;
 }
 
@@ -55,6 +63,11 @@ void CommLosses::ResolveMessageBlocks(const std::string& option) {
 
 void CommLosses::Prepare(agents::PolicyImpl& policy, const agents::Rollout& r, agents::PolicyOutput* out) {
   prediction_loss_ = torch::Tensor();
+  habit_.reset();
+  if (action_cost_) {  // the habit over the rollout: every message withheld, the same noise; no gradient
+    torch::NoGradGuard no_grad;
+    habit_.emplace(policy.Sequence(r.obs, torch::zeros_like(r.goal), r.h0, r.starts, r.eps).dist);
+  }
   if (!differentiable_ && predict_coef_ == 0) return;
   // The messages, straight-through: gradients reach the speakers of t - 1.
   const int64_t T = r.goal.size(0), N = r.goal.size(1);
@@ -70,8 +83,17 @@ void CommLosses::Prepare(agents::PolicyImpl& policy, const agents::Rollout& r, a
   if (differentiable_) *out = policy.Sequence(r.obs, st_goal, r.h0, r.starts, r.eps);
 }
 
+torch::Tensor CommLosses::StepCost(agents::PolicyImpl& policy, const torch::Tensor& obs, const torch::Tensor& goal,
+                                   const torch::Tensor& hidden, const torch::Tensor& eps, const agents::PolicyOutput& out) {
+  torch::NoGradGuard no_grad;
+  const auto habit = policy.Infer(obs, torch::zeros_like(goal), hidden, eps, /*with_value=*/false).dist;
+  return out.dist.KL(habit);
+}
+
 std::vector<agents::LossTerm> CommLosses::Terms(const agents::PolicyOutput& out) {
   std::vector<agents::LossTerm> terms;
+  if (habit_)  // the action-level cost: the gradient reaches the message-conditioned side only
+    terms.push_back({"the action-level KL", out.dist.KL(*habit_).mean(), 1.0, "action_kl", /*times_beta=*/true});
   if (signal_coef_ > 0)  // positive signalling: reward informative utterances
     terms.push_back({"the utterance information", UtteranceInformation(out.dist), -signal_coef_, "utterance_info"});
   if (prediction_loss_.defined())

@@ -12,12 +12,19 @@
 //    network never reads it);
 //  - positive signalling (CommOptions::signal_coef, Eccles et al. 2019): minus `coef` times
 //    H(mean utterance distribution over the batch) - mean H(utterance distribution), an estimate
-//    of I(utterance; state).
+//    of I(utterance; state);
+//  - the paper's action-level cost (CommOptions::kl_cost "action"): beta times
+//    KL(pi(a|s,m) || pi_0(a|s)) per row and step, pi_0 the habit (the same policy with every
+//    message withheld, the same bottleneck noise), subtracted from the reward (StepCost, at acting
+//    time) and added to the loss (the term "action_kl", on the update's pass). The habit side is
+//    detached: the gradient moves the message-conditioned policy towards the habit, never the
+//    habit towards it. The bottleneck's own KL is then not priced.
 //
 // Rows are instance-major (instance * agents + agent).
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "agents/options.h"
@@ -39,6 +46,9 @@ class CommLosses : public agents::UpdateExtension {
   std::vector<agents::LossTerm> Terms(const agents::PolicyOutput& out) override;
   // goal_accuracy, with goal prediction on.
   std::vector<std::pair<std::string, double>> Stats() const override;
+  bool PricesActions() const override { return action_cost_; }
+  torch::Tensor StepCost(agents::PolicyImpl& policy, const torch::Tensor& obs, const torch::Tensor& goal,
+                         const torch::Tensor& hidden, const torch::Tensor& eps, const agents::PolicyOutput& out) override;
 
   // goal [T, N, G] with, for every message block that holds the one-hot symbol its speaker said on
   // the step before (delivered, same episode), p - p.detach() added: the same values, with a
@@ -62,7 +72,8 @@ class CommLosses : public agents::UpdateExtension {
   const scenarios::ScenarioInfo& info_;
   int utterance_component_ = -1;  // the shared utterance head's action component (-1: none)
   double signal_coef_ = 0, predict_coef_ = 0;
-  bool differentiable_ = false;
+  bool differentiable_ = false, action_cost_ = false;
+  std::optional<agents::ActionDistribution> habit_;  // Prepare's habit over the rollout (action cost)
   torch::Tensor block_speaker_;  // [A * (A - 1)]: the speaker of each listener's message block
   torch::nn::Linear predictor_{nullptr};  // the goal-prediction head: V -> sum of the label sizes
   std::vector<int64_t> label_sizes_;

@@ -1,6 +1,7 @@
 // tests/comm/losses_test.cpp — the communication losses (comm/losses.h): positive signalling's
 // information estimate, the straight-through channel's values and gradient paths, goal
-// prediction's cross-entropy and its head in checkpoints.
+// prediction's cross-entropy and its head in checkpoints, the action-level KL cost's value and
+// gradient path and its place in A2C's reward and loss.
 #include "comm/losses.h"
 
 #include <catch2/catch.hpp>
@@ -23,6 +24,11 @@ CommOptions Signal(double coef) {
 CommOptions Differentiable() {
   CommOptions o;
   o.differentiable = true;
+  return o;
+}
+CommOptions ActionCost() {
+  CommOptions o;
+  o.kl_cost = "action";
   return o;
 }
 CommOptions Predict(double coef) {
@@ -165,4 +171,122 @@ TEST_CASE("goal prediction: cross-entropy over delivered blocks, gradients into 
   Policy tp(testing::ShapeOf(tenv), NetworkOptions{});
   A2C ta(tenv, tp, A2COptions{});
   CHECK_THROWS_WITH(Attach(ta, Predict(1.0)), Catch::Contains("/agent/comm/predict_goal"));
+}
+
+TEST_CASE("action-level KL: KL(pi(a|s,m) || pi(a|s)) with the habit detached; zero when messages are ignored", "[comm]") {
+  auto s = scenarios::MakeScenario("particles/reference");  // 2 agents, one block of 10 symbols each
+  scenarios::VectorEnv env(s, 2, 0);
+  torch::manual_seed(4);
+  NetworkOptions net;
+  net.bottleneck = "none";  // the actor reads [h, messages]: its goal weights decide how much they matter
+  Policy policy(testing::ShapeOf(env), net);
+  A2C a2c(env, policy, A2COptions{});
+  const auto losses = Attach(a2c, ActionCost());
+  REQUIRE(losses != nullptr);
+  CHECK(losses->PricesActions());
+  const int T = 2, N = 4, V = 10, O = testing::ShapeOf(env).obs_shape[0];
+  const auto obs = torch::randn({T, N, O});
+  auto goal = torch::zeros({T, N, V});
+  goal[0][0][3] = 1, goal[0][2][5] = 1, goal[1][1][9] = 1, goal[1][3][0] = 1;  // one row hears nothing at t = 1
+  {
+    torch::NoGradGuard ng;
+    for (auto& p : policy->named_parameters()) {  // messages that move the actions (the logits start tiny)
+      if (p.key().find("actor.0.weight") != std::string::npos) p.value().narrow(1, p.value().size(1) - V, V).mul_(20.0);
+      if (p.key() == "logits.weight") p.value().mul_(100.0);
+    }
+  }
+  const auto starts = torch::zeros({T, N});
+  Rollout r{obs, goal, starts, torch::Tensor(), torch::Tensor(), torch::zeros({T, N, 2}, torch::kInt64), torch::Tensor()};
+  auto out = policy->Sequence(obs, goal, torch::Tensor(), starts, torch::Tensor());
+  losses->Prepare(*policy, r, &out);
+  const auto terms = losses->Terms(out);
+  REQUIRE(terms.size() == 1);
+  CHECK(terms[0].stat == "action_kl");
+  CHECK(terms[0].times_beta);
+  // The value: the mean over rows and steps of KL(pi(.|s,m) || pi(.|s,0)), by hand.
+  PolicyOutput habit = [&] {
+    torch::NoGradGuard ng;
+    return policy->Sequence(obs, torch::zeros_like(goal), torch::Tensor(), starts, torch::Tensor());
+  }();
+  const auto by_hand = out.dist.KL(habit.dist);
+  CHECK(terms[0].value.item<double>() == Approx(by_hand.mean().item<double>()));
+  CHECK(by_hand[0].item<float>() > 1e-3f);  // a row that hears a message pays
+  CHECK(std::abs(by_hand[N + 2].item<float>()) < 1e-6f);  // a row that hears nothing pays nothing
+  // The gradient: the habit side detached, so it equals the gradient with the habit held constant
+  // and differs from the gradient through both sides.
+  auto grads = [&](const torch::Tensor& loss) {
+    policy->zero_grad();
+    loss.backward();
+    std::vector<torch::Tensor> g;
+    for (const auto& p : policy->parameters()) g.push_back(p.grad().defined() ? p.grad().clone() : torch::zeros_like(p));
+    return g;
+  };
+  const auto g_term = grads(terms[0].value);
+  const auto out2 = policy->Sequence(obs, goal, torch::Tensor(), starts, torch::Tensor());
+  const auto g_ref = grads(out2.dist.KL(habit.dist).mean());
+  const auto out3 = policy->Sequence(obs, goal, torch::Tensor(), starts, torch::Tensor());
+  const auto both = policy->Sequence(obs, torch::zeros_like(goal), torch::Tensor(), starts, torch::Tensor());
+  const auto g_both = grads(out3.dist.KL(both.dist).mean());
+  double diff_ref = 0, diff_both = 0;
+  for (size_t k = 0; k < g_term.size(); ++k) {
+    diff_ref += (g_term[k] - g_ref[k]).abs().sum().item<double>();
+    diff_both += (g_term[k] - g_both[k]).abs().sum().item<double>();
+  }
+  CHECK(diff_ref < 1e-5);
+  CHECK(diff_both > 1e-3);
+  // StepCost at acting time is the same KL for one step.
+  const auto step_out = policy->Infer(obs[0], goal[0], torch::Tensor(), torch::Tensor(), false);
+  const auto cost = losses->StepCost(*policy, obs[0], goal[0], torch::Tensor(), torch::Tensor(), step_out);
+  CHECK(torch::allclose(cost, by_hand.narrow(0, 0, N).detach(), 1e-4, 1e-6));
+  // A policy that ignores its messages pays nothing.
+  {
+    torch::NoGradGuard ng;
+    for (auto& p : policy->named_parameters())
+      if (p.key().find("actor.0.weight") != std::string::npos) p.value().narrow(1, p.value().size(1) - V, V).zero_();
+  }
+  auto deaf = policy->Sequence(obs, goal, torch::Tensor(), starts, torch::Tensor());
+  losses->Prepare(*policy, r, &deaf);
+  CHECK(std::abs(losses->Terms(deaf)[0].value.item<double>()) < 1e-7);
+  // A scenario without messages is refused by name.
+  auto t = scenarios::MakeScenario("gridworld/tmaze");
+  scenarios::VectorEnv tenv(t, 1, 0);
+  Policy tp(testing::ShapeOf(tenv), NetworkOptions{});
+  A2C ta(tenv, tp, A2COptions{});
+  CHECK_THROWS_WITH(Attach(ta, ActionCost()), Catch::Contains("/agent/comm/kl_cost"));
+}
+
+TEST_CASE("action-level KL in A2C: beta 0 trains as the latent form; beta > 0 prices it and reports action_kl", "[comm]") {
+  auto s = scenarios::MakeScenario("particles/reference");
+  auto run = [&](const std::string& cost, double beta) {
+    scenarios::VectorEnv env(s, 4, 7);
+    torch::manual_seed(7);
+    Policy policy(testing::ShapeOf(env), NetworkOptions{});
+    A2COptions o;
+    o.common.seed = 7;
+    o.common.beta = beta;
+    A2C a2c(env, policy, o);
+    CommOptions c;
+    c.kl_cost = cost;
+    c.predict_goal = cost == "latent" ? 1e-12 : 0.0;  // the latent form on the same (autograd) backend
+    Attach(a2c, c);
+    std::vector<double> out;
+    double action_kl = -1;
+    for (int u = 0; u < 6; ++u) {
+      const auto st = a2c.Update();
+      out.push_back(st.policy_loss);
+      for (const auto& [name, v] : st.filter_stats)
+        if (name == "action_kl") action_kl = v;
+    }
+    out.push_back(action_kl);
+    return out;
+  };
+  const auto latent0 = run("latent", 0.0), action0 = run("action", 0.0), action1 = run("action", 0.5);
+  for (int u = 0; u < 6; ++u) CHECK(latent0[u] == Approx(action0[u]).epsilon(1e-5));
+  CHECK(latent0[6] == -1);  // no such statistic in the latent form
+  CHECK(action0[6] >= 0);
+  CHECK(action1[6] >= 0);
+  CHECK(std::isfinite(action1[6]));
+  bool differ = false;
+  for (int u = 1; u < 6; ++u) differ = differ || action1[u] != action0[u];
+  CHECK(differ);  // beta > 0: the reward and the loss carry the cost
 }

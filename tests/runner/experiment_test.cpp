@@ -153,6 +153,12 @@ TEST_CASE("bad experiment files: one clear message each", "[experiment]") {
        "/agent/comm/tau_warmup: "},
       {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"options": {"beta_warmup": 1.5}}})",
        "/agent/options/beta_warmup: "},
+      {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"comm": {"kl_cost": "actions"}}})",
+       "/agent/comm/kl_cost: "},
+      {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"algorithm": "ppo", "comm": {"kl_cost": "action"}}})",
+       "/agent/comm/kl_cost: the action-level KL cost is implemented for a2c only (algorithm is \"ppo\")"},
+      {R"({"name": "x", "scenario": {"name": "particles/reference"}, "agent": {"comm": {"mode": "off", "kl_cost": "action"}}})",
+       "/agent/comm/kl_cost: \"action\" prices the messages a listener hears; \"mode\" is \"off\""},
       // 31c. the raw-kernel switch is a boolean
       {R"({"name": "x", "scenario": {"name": "gridworld/tmaze"}, "agent": {"fast": "yes"}})", "/agent/fast: "},
       // 32. the gate with another trainer
