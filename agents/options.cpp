@@ -133,6 +133,7 @@ Json AgentConfig::ToJson() const {
   if (comm.gate_warmup != 0) j["comm"]["gate_warmup"] = comm.gate_warmup;
   if (comm.tau_warmup != 0) j["comm"]["tau_warmup"] = comm.tau_warmup;
   if (comm.kl_cost != "latent") j["comm"]["kl_cost"] = comm.kl_cost;
+  if (comm.habit != "withheld") j["comm"]["habit"] = comm.habit;
   if (comm.signal_coef != 0) j["comm"]["signal_coef"] = comm.signal_coef;
   if (comm.differentiable) j["comm"]["differentiable"] = true;
   if (comm.predict_goal != 0) j["comm"]["predict_goal"] = comm.predict_goal;
@@ -183,6 +184,7 @@ AgentConfig AgentConfig::FromJson(const Json& j, const std::string& path) {
     c.comm.gate_warmup = q.Float("gate_warmup", c.comm.gate_warmup, 0.0, 1.0);
     c.comm.tau_warmup = q.Float("tau_warmup", c.comm.tau_warmup, 0.0, 1.0);
     c.comm.kl_cost = q.Choice("kl_cost", c.comm.kl_cost, {"latent", "action"});
+    c.comm.habit = q.Choice("habit", c.comm.habit, {"withheld", "learned"});
     const std::string aids = Capable(&AlgorithmSpec::comm_aids, false);
     if (c.comm.predict_goal != 0 && !spec.comm_aids)
       throw ConfigError(q.PathOf("predict_goal"), "goal prediction is implemented for " + aids + " only (algorithm is \"" +
@@ -209,6 +211,12 @@ AgentConfig AgentConfig::FromJson(const Json& j, const std::string& path) {
     if (c.comm.kl_cost == "action" && c.comm.mode == "off")
       throw ConfigError(q.PathOf("kl_cost"), "\"action\" prices the messages a listener hears; \"mode\" is \"off\" "
                                              "(use \"on\" or \"gate\")");
+    if (c.comm.habit == "learned" && !spec.comm_aids)
+      throw ConfigError(q.PathOf("habit"), "the learned habit is implemented for " + aids + " only (algorithm is \"" +
+                                               c.algorithm + "\")");
+    if (c.comm.habit == "learned" && c.comm.mode == "off")
+      throw ConfigError(q.PathOf("habit"), "a habit is what a listener does without its messages; \"mode\" is \"off\" "
+                                           "(use \"on\" or \"gate\")");
     for (const char* key : {"gate_warmup", "tau_warmup"})
       if (q.Has(key) && c.comm.mode != "gate")
         throw ConfigError(q.PathOf(key), std::string(key) + " schedules the gate; it needs \"mode\": \"gate\"");

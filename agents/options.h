@@ -199,6 +199,11 @@ struct CommOptions {
   // pi_0 the habit (the same policy with every message withheld, detached): beta times it is
   // subtracted from the reward and added to the loss, and the bottleneck's KL is not priced.
   std::string kl_cost = "latent";
+  // The habit pi_0(a|s) that the action cost, the gate and the message_kl metric compare with (A2C):
+  // "withheld", the same policy with every message withheld; "learned", a separate network on the
+  // observation (2 x 64 tanh, discrete actions only) trained by distillation, KL(pi(.|s,m) || pi_0)
+  // with the policy side detached, towards E_m[pi(a|s,m)], the paper's marginal policy.
+  std::string habit = "withheld";
 };
 
 // The "agent" block of an experiment file.

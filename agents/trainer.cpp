@@ -39,6 +39,7 @@ void Trainer::SetGoalFilter(std::shared_ptr<GoalFilter> filter) {
   if (algorithm() != "a2c")
     throw ConfigError("/agent/comm/mode", "the listener gate is implemented for a2c only, this run uses " + algorithm());
   filter_ = std::move(filter);
+  if (filter_) ConnectFilter(*filter_);
 }
 
 torch::Tensor Trainer::Filtered(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
@@ -123,6 +124,7 @@ void Trainer::SetExtension(std::shared_ptr<UpdateExtension> extension) {
   if (extension && algorithm() != "a2c")
     throw ConfigError("/agent/comm", "the communication losses are implemented for a2c only, this run uses " + algorithm());
   extension_ = std::move(extension);
+  if (filter_) ConnectFilter(*filter_);
 }
 
 void Trainer::AddHead(const std::string& name, std::shared_ptr<torch::nn::Module> head) {
@@ -183,7 +185,10 @@ UpdateStats Trainer::Finish(UpdateStats s) {
 }
 
 EvalResult Trainer::Evaluate(const scenarios::ScenarioPtr& scenario, const EvalOptions& options) const {
-  if (options.filter) options.filter->SetStep(env_steps_);  // a scheduled gate as it is now
+  if (options.filter) {
+    options.filter->SetStep(env_steps_);  // a scheduled gate as it is now
+    ConnectFilter(*options.filter);       // with the extension's habit, if it learns one
+  }
   if (!goal_provider_) return agents::Evaluate(policy_, scenario, options);
   EvalOptions o = options;
   o.goal = goal_provider_->goal();  // the current choice, frozen for the evaluation

@@ -39,6 +39,10 @@ class Trainer : public Agent {
   // An extension of the update (comm/losses.h: the communication losses); A2C only (the other
   // trainers refuse one), before the first update.
   void SetExtension(std::shared_ptr<UpdateExtension> extension);
+  // Connects `filter` (an evaluation's gate, say) to the extension, as the trainer's own filter is.
+  void ConnectFilter(GoalFilter& filter) const {
+    if (extension_) extension_->ConnectFilter(filter);
+  }
   // Registers `head` in the policy under `name` (saved with it, trained by the optimiser; the
   // acting network never reads it): an extension's own parameters. Before the first update.
   void AddHead(const std::string& name, std::shared_ptr<torch::nn::Module> head);

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "agents/goal_filter.h"
 #include "agents/pch.h"
 #include "agents/policy.h"
 
@@ -43,6 +44,9 @@ class UpdateExtension {
   virtual std::vector<LossTerm> Terms(const PolicyOutput& out) = 0;
   // Statistics of this update that are not loss terms (reported after the terms').
   virtual std::vector<std::pair<std::string, double>> Stats() const { return {}; }
+  // Connects a goal filter (the trainer's, or an evaluation's) to what the extension provides, e.g.
+  // comm/'s learned habit for the listener gate. Called by the trainer whenever it has both.
+  virtual void ConnectFilter(GoalFilter& filter) { (void)filter; }
   // True when beta prices the extension's per-step action cost instead of the bottleneck KL
   // (comm/'s kl_cost "action"): the trainer subtracts beta * StepCost from each step's reward,
   // weighs the terms marked times_beta by beta, and leaves the bottleneck's KL unpriced.

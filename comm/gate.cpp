@@ -40,7 +40,8 @@ torch::Tensor MessageGate::Apply(agents::PolicyImpl& policy, const torch::Tensor
   const auto obs_k = obs.repeat(rep);
   const auto hidden_k = hidden.defined() ? hidden.repeat({K, 1}) : hidden;
   const auto with_message = policy.forward(obs_k, single, hidden_k, torch::Tensor(), /*with_value=*/false);
-  const auto habit = policy.forward(obs_k, torch::zeros_like(single), hidden_k, torch::Tensor(), false).dist;
+  const auto habit = habit_ ? habit_(obs_k)  // a learned habit, else the policy hearing nothing
+                            : policy.forward(obs_k, torch::zeros_like(single), hidden_k, torch::Tensor(), false).dist;
   // KL >= 0; rounding can make a negligible effect come out a hair below zero.
   last_kl_ = with_message.dist.KL(habit).view({K, N}).t().clamp_min(0.0).contiguous();  // [N, K]
   const auto present = g.abs().sum(-1) > 0;                               // [N, K]

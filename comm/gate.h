@@ -6,7 +6,8 @@
 // blocks of equal size, the scenario's received utterances), the gate compares
 //     pi_k(a | s, m_k)  the policy with only message k
 //     pi_0(a | s)       the habit policy: the same policy with every message withheld (zeros),
-//                       which is how the listener acts when the gate withholds
+//                       which is how the listener acts when the gate withholds, or the learned
+//                       habit network when one is set (SetHabit; agent.comm.habit "learned")
 // (both with the bottleneck's mean latent) and keeps block k when KL(pi_k || pi_0) > tau. A policy
 // that ignores its messages has KL 0 for every message, so nothing is delivered for tau >= 0. A block of zeros (a silent speaker, or a message
 // the environment withheld) is not a message and is not counted. Statistics, per call of
@@ -15,6 +16,7 @@
 // tau = 0 keeps every message with any effect at all; a large tau is the no-communication limit.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -43,6 +45,11 @@ class MessageGate : public agents::GoalFilter {
   // The per-message KL(pi_k || pi_0) of the last Apply, [N, blocks] (for tests and analysis).
   const torch::Tensor& last_kl() const { return last_kl_; }
   double tau() const { return tau_; }
+  // The habit to compare with instead of the policy with every message withheld: obs [M, ...] ->
+  // the habit's action distribution over M rows (comm/losses.h's learned habit).
+  using HabitFn = std::function<agents::ActionDistribution(const torch::Tensor& obs)>;
+  void SetHabit(HabitFn habit) { habit_ = std::move(habit); }
+  bool learned_habit() const { return static_cast<bool>(habit_); }
   bool filters() const { return filter_; }  // false: measures only, delivers every present message
 
  private:
@@ -50,6 +57,7 @@ class MessageGate : public agents::GoalFilter {
   double tau_;
   bool filter_;
   int64_t open_steps_ = 0, tau_ramp_steps_ = 0, step_ = 0;
+  HabitFn habit_;
   double delivered_ = 0, present_ = 0, kl_sum_ = 0;
   torch::Tensor last_kl_;
 };

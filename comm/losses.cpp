@@ -1,13 +1,15 @@
 // comm/losses.cpp — see losses.h.
 #include "comm/losses.h"
 
+#include "comm/gate.h"
 #include "core/error.h"
 
 namespace infobot::comm {
 
 std::shared_ptr<CommLosses> CommLosses::Make(agents::Trainer& trainer, const agents::CommOptions& options) {
-  const bool action_cost = options.kl_cost == "action";
-  if (options.signal_coef <= 0 && !options.differentiable && options.predict_goal <= 0 && !action_cost) return nullptr;
+  const bool action_cost = options.kl_cost == "action", learned = options.habit == "learned";
+  if (options.signal_coef <= 0 && !options.differentiable && options.predict_goal <= 0 && !action_cost && !learned)
+    return nullptr;
   std::shared_ptr<CommLosses> c(new CommLosses(trainer.info()));
   const auto& agents = c->info_.agents;
   c->utterance_component_ = agents.empty() ? -1 : agents[0].utterance_component;
@@ -41,8 +43,38 @@ std::shared_ptr<CommLosses> CommLosses::Make(agents::Trainer& trainer, const age
                                                      a.name + " receives none on its goal channel");
     c->action_cost_ = true;
   }
-  if (c->signal_coef_ == 0 && !c->differentiable_ && c->predict_coef_ == 0 && !c->action_cost_) return nullptr;
+  if (learned) c->MakeHabit(trainer);
+  if (c->signal_coef_ == 0 && !c->differentiable_ && c->predict_coef_ == 0 && !c->action_cost_ && !c->habit_net_)
+    return nullptr;
   return c;
+}
+
+void CommLosses::MakeHabit(agents::Trainer& trainer) {
+  const auto& a0 = info_.agents[0];
+  for (const auto& a : info_.agents) {
+    if (a.continuous_actions.size() > 0 || a.discrete_actions.nvec() != a0.discrete_actions.nvec() ||
+        a.observation.size() != a0.observation.size() || a.message_blocks <= 0)
+      throw ConfigError("/agent/comm/habit", "the learned habit needs agents with messages, the same observation "
+                                             "size and discrete actions only (" + info_.name + "'s agent " + a.name +
+                                             " differs)");
+  }
+  int64_t logits = 0;
+  for (int32_t n : a0.discrete_actions.nvec()) nvec_.push_back(n), logits += n;
+  habit_net_ = torch::nn::Sequential(torch::nn::Linear(a0.observation.size(), 64), torch::nn::Tanh(),
+                                     torch::nn::Linear(64, 64), torch::nn::Tanh(), torch::nn::Linear(64, logits));
+  trainer.AddHead("habit", habit_net_.ptr());
+}
+
+agents::ActionDistribution CommLosses::Habit(const torch::Tensor& obs) const {
+  INFOBOT_CHECK(!habit_net_.is_empty());
+  const auto logits = habit_net_->forward(obs.reshape({obs.size(0), -1}).to(torch::kFloat32));
+  return agents::ActionDistribution(nvec_, logits, torch::Tensor(), torch::Tensor());
+}
+
+void CommLosses::ConnectFilter(agents::GoalFilter& filter) {
+  auto* gate = dynamic_cast<MessageGate*>(&filter);
+  if (!gate || habit_net_.is_empty()) return;
+  gate->SetHabit([this](const torch::Tensor& obs) { return Habit(obs); });
 }
 
 void CommLosses::ResolveMessageBlocks(const std::string& option) {
@@ -64,9 +96,11 @@ void CommLosses::ResolveMessageBlocks(const std::string& option) {
 void CommLosses::Prepare(agents::PolicyImpl& policy, const agents::Rollout& r, agents::PolicyOutput* out) {
   prediction_loss_ = torch::Tensor();
   habit_.reset();
-  if (action_cost_) {  // the habit over the rollout: every message withheld, the same noise; no gradient
+  rollout_obs_ = habit_net_ ? r.obs.reshape({r.obs.size(0) * r.obs.size(1), -1}) : torch::Tensor();
+  if (action_cost_) {  // the habit over the rollout (every message withheld, the same noise, or learned); no gradient
     torch::NoGradGuard no_grad;
-    habit_.emplace(policy.Sequence(r.obs, torch::zeros_like(r.goal), r.h0, r.starts, r.eps).dist);
+    habit_.emplace(habit_net_ ? Habit(rollout_obs_)
+                              : policy.Sequence(r.obs, torch::zeros_like(r.goal), r.h0, r.starts, r.eps).dist);
   }
   if (!differentiable_ && predict_coef_ == 0) return;
   // The messages, straight-through: gradients reach the speakers of t - 1.
@@ -86,6 +120,7 @@ void CommLosses::Prepare(agents::PolicyImpl& policy, const agents::Rollout& r, a
 torch::Tensor CommLosses::StepCost(agents::PolicyImpl& policy, const torch::Tensor& obs, const torch::Tensor& goal,
                                    const torch::Tensor& hidden, const torch::Tensor& eps, const agents::PolicyOutput& out) {
   torch::NoGradGuard no_grad;
+  if (habit_net_) return out.dist.KL(Habit(obs));
   const auto habit = policy.Infer(obs, torch::zeros_like(goal), hidden, eps, /*with_value=*/false).dist;
   return out.dist.KL(habit);
 }
@@ -94,6 +129,12 @@ std::vector<agents::LossTerm> CommLosses::Terms(const agents::PolicyOutput& out)
   std::vector<agents::LossTerm> terms;
   if (habit_)  // the action-level cost: the gradient reaches the message-conditioned side only
     terms.push_back({"the action-level KL", out.dist.KL(*habit_).mean(), 1.0, "action_kl", /*times_beta=*/true});
+  if (rollout_obs_.defined()) {  // the learned habit's distillation: the gradient reaches the habit only
+    std::vector<torch::Tensor> lp;
+    for (const auto& l : out.dist.log_probs()) lp.push_back(l.detach());
+    const agents::ActionDistribution target(nvec_, torch::cat(lp, -1), torch::Tensor(), torch::Tensor());
+    terms.push_back({"the habit's distillation loss", target.KL(Habit(rollout_obs_)).mean(), 1.0, "habit_distill"});
+  }
   if (signal_coef_ > 0)  // positive signalling: reward informative utterances
     terms.push_back({"the utterance information", UtteranceInformation(out.dist), -signal_coef_, "utterance_info"});
   if (prediction_loss_.defined())

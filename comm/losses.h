@@ -18,7 +18,13 @@
 //    message withheld, the same bottleneck noise), subtracted from the reward (StepCost, at acting
 //    time) and added to the loss (the term "action_kl", on the update's pass). The habit side is
 //    detached: the gradient moves the message-conditioned policy towards the habit, never the
-//    habit towards it. The bottleneck's own KL is then not priced.
+//    habit towards it. The bottleneck's own KL is then not priced;
+//  - the learned habit (CommOptions::habit "learned"): a network pi_0(a|s) on the observation,
+//    trained by the distillation term KL(pi(.|s,m) || pi_0(.|s)) with the policy side detached
+//    (reported as habit_distill), whose minimiser over the messages a state is seen with is
+//    E_m[pi(a|s,m)], the paper's marginal. It replaces the withheld-messages habit in the action
+//    cost, in the gate (ConnectFilter) and so in the message_kl metric. Registered in the policy
+//    as the head "habit" (saved with it; the acting network never reads it).
 //
 // Rows are instance-major (instance * agents + agent).
 #pragma once
@@ -47,6 +53,9 @@ class CommLosses : public agents::UpdateExtension {
   // goal_accuracy, with goal prediction on.
   std::vector<std::pair<std::string, double>> Stats() const override;
   bool PricesActions() const override { return action_cost_; }
+  void ConnectFilter(agents::GoalFilter& filter) override;
+  // The learned habit's distribution for observations [M, ...] (requires habit "learned").
+  agents::ActionDistribution Habit(const torch::Tensor& obs) const;
   torch::Tensor StepCost(agents::PolicyImpl& policy, const torch::Tensor& obs, const torch::Tensor& goal,
                          const torch::Tensor& hidden, const torch::Tensor& eps, const agents::PolicyOutput& out) override;
 
@@ -68,12 +77,18 @@ class CommLosses : public agents::UpdateExtension {
   // Checks that the goal channel is one block of V symbols per other agent with a shared utterance
   // head and fills block_speaker_ (ConfigError at `option` otherwise).
   void ResolveMessageBlocks(const std::string& option);
+  // Builds the learned habit and registers it as the head "habit" (ConfigError at /agent/comm/habit
+  // when the agents' actions or observations do not allow one shared network).
+  void MakeHabit(agents::Trainer& trainer);
 
   const scenarios::ScenarioInfo& info_;
   int utterance_component_ = -1;  // the shared utterance head's action component (-1: none)
   double signal_coef_ = 0, predict_coef_ = 0;
   bool differentiable_ = false, action_cost_ = false;
   std::optional<agents::ActionDistribution> habit_;  // Prepare's habit over the rollout (action cost)
+  torch::nn::Sequential habit_net_{nullptr};  // the learned habit: flat obs -> 64 -> 64 -> logits
+  std::vector<int64_t> nvec_;                 // its action components
+  torch::Tensor rollout_obs_;                 // Prepare's observations, for the distillation term
   torch::Tensor block_speaker_;  // [A * (A - 1)]: the speaker of each listener's message block
   torch::nn::Linear predictor_{nullptr};  // the goal-prediction head: V -> sum of the label sizes
   std::vector<int64_t> label_sizes_;

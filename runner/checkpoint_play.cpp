@@ -78,6 +78,10 @@ PolicyActor::PolicyActor(const LoadedCheckpoint& l, std::string name)
   shape_.push_back(info_.num_agents());
   for (int d : a.observation.shape()) shape_.push_back(d);
   if (l.options.withhold_messages) delivery_.assign(static_cast<size_t>(info_.num_agents()) * info_.num_agents(), 0);
+  if (filter_) {  // the gate as the run has it at the checkpoint: its schedule, its habit
+    filter_->SetStep(l.agent->env_steps());
+    Learner(l, "render").ConnectFilter(*filter_);
+  }
 }
 
 void PolicyActor::EpisodeStart() {

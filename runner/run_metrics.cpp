@@ -48,6 +48,7 @@ RunMetrics::RunMetrics(const Experiment& e) {
     named.push_back("beta");  // beta on its schedule
   if (e.agent.comm.signal_coef > 0) named.push_back("utterance_info");
   if (e.agent.comm.kl_cost == "action") named.push_back("action_kl");  // the priced KL(pi(a|s,m) || pi_0(a|s))
+  if (e.agent.comm.habit == "learned") named.push_back("habit_distill");
   if (e.agent.comm.predict_goal > 0) named.insert(named.end(), {"goal_prediction", "goal_accuracy"});
   if (e.agent.algorithm == "sac") named.push_back("alpha");  // the learned temperature
   if (e.agent.goal.enabled()) named.insert(named.end(), {"goal_value", "goal_age"});  // the value-buffer goal

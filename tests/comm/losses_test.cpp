@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "agents/a2c.h"
+#include "comm/gate.h"
 #include "tests/agents/learning_util.h"
 
 using namespace infobot;
@@ -289,4 +290,109 @@ TEST_CASE("action-level KL in A2C: beta 0 trains as the latent form; beta > 0 pr
   bool differ = false;
   for (int u = 1; u < 6; ++u) differ = differ || action1[u] != action0[u];
   CHECK(differ);  // beta > 0: the reward and the loss carry the cost
+}
+
+TEST_CASE("learned habit: distillation moves it to the mean policy over messages; the gate and the cost use it", "[comm]") {
+  auto s = scenarios::MakeScenario("particles/reference");
+  scenarios::VectorEnv env(s, 2, 0);
+  torch::manual_seed(5);
+  NetworkOptions net;
+  net.bottleneck = "none";
+  Policy policy(testing::ShapeOf(env), net);
+  A2C a2c(env, policy, A2COptions{});
+  CommOptions o;
+  o.habit = "learned";
+  const auto losses = Attach(a2c, o);
+  REQUIRE(losses != nullptr);
+  CHECK(!losses->PricesActions());
+  const int V = 10, O = testing::ShapeOf(env).obs_shape[0];
+  {
+    torch::NoGradGuard ng;
+    for (auto& p : policy->named_parameters()) {
+      if (p.key().find("actor.0.weight") != std::string::npos) p.value().narrow(1, p.value().size(1) - V, V).mul_(20.0);
+      if (p.key() == "logits.weight") p.value().mul_(100.0);
+    }
+  }
+  // Two states, each seen with two different messages: the habit should become the average of
+  // the policy's two distributions at each state.
+  const auto states = torch::randn({2, O});
+  const auto obs = states.repeat_interleave(2, 0).view({1, 4, O});
+  auto goal = torch::zeros({1, 4, V});
+  goal[0][0][1] = 1, goal[0][1][8] = 1, goal[0][2][3] = 1, goal[0][3][6] = 1;
+  const auto starts = torch::zeros({1, 4});
+  Rollout r{obs, goal, starts, torch::Tensor(), torch::Tensor(), torch::zeros({1, 4, 2}, torch::kInt64), torch::Tensor()};
+  std::vector<torch::Tensor> habit_params;
+  for (const auto& p : policy->named_parameters())
+    if (p.key().rfind("habit.", 0) == 0) habit_params.push_back(p.value());
+  REQUIRE(habit_params.size() == 6);  // three linear layers
+  torch::optim::Adam opt(habit_params, torch::optim::AdamOptions(1e-2));
+  double last = 0;
+  for (int k = 0; k < 600; ++k) {
+    auto out = policy->Sequence(obs, goal, torch::Tensor(), starts, torch::Tensor());
+    losses->Prepare(*policy, r, &out);
+    const auto terms = losses->Terms(out);
+    REQUIRE(terms.size() == 1);
+    CHECK(terms[0].stat == "habit_distill");
+    opt.zero_grad();
+    policy->zero_grad();
+    terms[0].value.backward();
+    if (k == 0)  // the policy side is detached: only the habit receives a gradient
+      for (const auto& p : policy->named_parameters())
+        if (p.key().rfind("habit.", 0) != 0 && p.value().grad().defined())
+          CHECK(p.value().grad().abs().sum().item<float>() == 0.f);
+    opt.step();
+    last = terms[0].value.item<double>();
+  }
+  torch::NoGradGuard ng;
+  const auto pi = policy->Sequence(obs, goal, torch::Tensor(), starts, torch::Tensor());
+  const auto mean_pi = pi.dist.log_probs()[0].exp().view({2, 2, -1}).mean(1);  // [2 states, moves]
+  const auto habit = losses->Habit(states).log_probs()[0].exp();
+  CHECK((habit - mean_pi).abs().max().item<float>() < 0.02f);
+  CHECK(last > 0);  // the minimum is the mean's Jensen gap, not zero
+  // The gate compares each message with the learned habit.
+  comm::MessageGate gate(1, 0.0);
+  losses->ConnectFilter(gate);
+  CHECK(gate.learned_habit());
+  gate.Apply(*policy, obs[0], goal[0], torch::Tensor());
+  const auto by_hand = pi.dist.KL(losses->Habit(obs[0])).clamp_min(0.0);
+  CHECK(torch::allclose(gate.last_kl().view({-1}), by_hand, 1e-4, 1e-6));
+  // A scenario with box actions cannot share one habit network.
+  auto c = scenarios::MakeScenario("particles/reference", Json{{"movement", "continuous"}});
+  scenarios::VectorEnv cenv(c, 1, 0);
+  Policy cp(testing::ShapeOf(cenv), NetworkOptions{});
+  A2C ca(cenv, cp, A2COptions{});
+  CHECK_THROWS_WITH(Attach(ca, o), Catch::Contains("/agent/comm/habit"));
+}
+
+TEST_CASE("learned habit: a checkpoint holds it and the run continues exactly", "[comm][checkpoint]") {
+  auto s = scenarios::MakeScenario("particles/reference");
+  CommOptions o;
+  o.habit = "learned";
+  o.kl_cost = "action";
+  auto make = [&](scenarios::VectorEnv& env, uint64_t seed) {
+    torch::manual_seed(seed);
+    Policy policy(testing::ShapeOf(env), NetworkOptions{});
+    A2COptions ao;
+    ao.common.seed = seed;
+    auto a = std::make_unique<A2C>(env, policy, ao);
+    Attach(*a, o);
+    return a;
+  };
+  scenarios::VectorEnv ea(s, 4, 3), eb(s, 4, 99);
+  auto a = make(ea, 3);
+  for (int u = 0; u < 4; ++u) a->Update();
+  a->SaveCheckpoint(Tmp("habit.pt"));
+  const auto next = a->Update();
+  auto b = make(eb, 99);
+  b->LoadCheckpoint(Tmp("habit.pt"));
+  const auto resumed = b->Update();
+  CHECK(resumed.policy_loss == next.policy_loss);
+  double d_next = -1, d_resumed = -2;
+  for (const auto& [n, v] : next.filter_stats)
+    if (n == "habit_distill") d_next = v;
+  for (const auto& [n, v] : resumed.filter_stats)
+    if (n == "habit_distill") d_resumed = v;
+  CHECK(d_next >= 0);
+  CHECK(d_resumed == d_next);
+  std::remove(Tmp("habit.pt").c_str());
 }
