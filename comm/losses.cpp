@@ -65,7 +65,7 @@ void CommLosses::MakeHabit(agents::Trainer& trainer) {
   trainer.AddHead("habit", habit_net_.ptr());
 }
 
-agents::ActionDistribution CommLosses::Habit(const torch::Tensor& obs) const {
+agents::ActionDistribution CommLosses::Habit(const torch::Tensor& obs) {
   INFOBOT_CHECK(!habit_net_.is_empty());
   const auto logits = habit_net_->forward(obs.reshape({obs.size(0), -1}).to(torch::kFloat32));
   return agents::ActionDistribution(nvec_, logits, torch::Tensor(), torch::Tensor());

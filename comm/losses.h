@@ -55,7 +55,7 @@ class CommLosses : public agents::UpdateExtension {
   bool PricesActions() const override { return action_cost_; }
   void ConnectFilter(agents::GoalFilter& filter) override;
   // The learned habit's distribution for observations [M, ...] (requires habit "learned").
-  agents::ActionDistribution Habit(const torch::Tensor& obs) const;
+  agents::ActionDistribution Habit(const torch::Tensor& obs);
   torch::Tensor StepCost(agents::PolicyImpl& policy, const torch::Tensor& obs, const torch::Tensor& goal,
                          const torch::Tensor& hidden, const torch::Tensor& eps, const agents::PolicyOutput& out) override;
 

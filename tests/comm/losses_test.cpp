@@ -333,8 +333,8 @@ TEST_CASE("learned habit: distillation moves it to the mean policy over messages
     const auto terms = losses->Terms(out);
     REQUIRE(terms.size() == 1);
     CHECK(terms[0].stat == "habit_distill");
-    opt.zero_grad();
-    policy->zero_grad();
+    for (auto& p : policy->parameters())  // the gradients are views into one flat buffer: zeroed in place
+      if (p.grad().defined()) p.mutable_grad().zero_();
     terms[0].value.backward();
     if (k == 0)  // the policy side is detached: only the habit receives a gradient
       for (const auto& p : policy->named_parameters())
