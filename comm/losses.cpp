@@ -73,8 +73,16 @@ agents::ActionDistribution CommLosses::Habit(const torch::Tensor& obs) {
 
 void CommLosses::ConnectFilter(agents::GoalFilter& filter) {
   auto* gate = dynamic_cast<MessageGate*>(&filter);
-  if (!gate || habit_net_.is_empty()) return;
-  gate->SetHabit([this](const torch::Tensor& obs) { return Habit(obs); });
+  if (!gate) return;
+  if (habit_net_.is_empty()) {
+    gate->SetHabit(nullptr);  // the withheld-messages habit
+    return;
+  }
+  // By value: the gate may outlive this extension (an evaluation's, say).
+  gate->SetHabit([net = habit_net_, nvec = nvec_](const torch::Tensor& obs) mutable {
+    const auto logits = net->forward(obs.reshape({obs.size(0), -1}).to(torch::kFloat32));
+    return agents::ActionDistribution(nvec, logits, torch::Tensor(), torch::Tensor());
+  });
 }
 
 void CommLosses::ResolveMessageBlocks(const std::string& option) {

@@ -18,6 +18,9 @@ namespace {
 // The recorded commands' number and colour formats (canvas.h, Record).
 std::string Num(double v) {
   char b[32];
+  // JSON has no NaN or infinity, and a diverged state must not break a whole page: clamped.
+  if (!std::isfinite(v)) v = 0;
+  v = std::clamp(v, -1e6, 1e6);
   const double r = std::round(v * 10) / 10;
   std::snprintf(b, sizeof(b), "%.1f", r == 0 ? 0.0 : r);  // no "-0.0"
   std::string s = b;
@@ -27,7 +30,7 @@ std::string Num(double v) {
 
 std::string Alpha(double a) {
   char b[16];
-  std::snprintf(b, sizeof(b), "%.3g", std::clamp(a, 0.0, 1.0));
+  std::snprintf(b, sizeof(b), "%.3g", std::isfinite(a) ? std::clamp(a, 0.0, 1.0) : 1.0);
   return b;
 }
 

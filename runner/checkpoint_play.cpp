@@ -132,7 +132,8 @@ void PolicyActor::Observe(const agents::PolicyOutput& out, const torch::Tensor& 
   }
   const auto* gate = dynamic_cast<const comm::MessageGate*>(filter_.get());
   const int K = info_.agents[0].message_blocks;
-  if (!gate || K <= 0 || !gate->last_kl().defined() || fixed_goal_.defined()) return;
+  // Blocks are the other agents' in agent order (skipping the listener): A - 1 of them.
+  if (!gate || K != A - 1 || !gate->last_kl().defined() || fixed_goal_.defined()) return;
   insight_.gated = gate->filters() && !gate->Open();
   insight_.tau = gate->CurrentTau();
   const int64_t V = heard.size(1) / K;

@@ -148,15 +148,15 @@ std::string RecordReplay(const scenarios::ScenarioPtr& scenario, const ReplayOpt
 }
 
 std::string ReplayPage(const std::string& data) {
+  // Every '<' as \u003c (it can only stand inside a JSON string): neither "</script>" nor "<!--"
+  // in a config's text can then change how the page's parser reads the data block.
   std::string safe;
   safe.reserve(data.size());
-  for (size_t k = 0; k < data.size(); ++k) {
-    if (data[k] == '<' && k + 1 < data.size() && data[k + 1] == '/') {
-      safe += "<\\/";
-      ++k;
-    } else {
-      safe += data[k];
-    }
+  for (char c : data) {
+    if (c == '<')
+      safe += "\\u003c";
+    else
+      safe += c;
   }
   std::string page = kReplayPageTemplate;
   const std::string marker = "/*INFOBOT_REPLAY_DATA*/null";

@@ -39,7 +39,8 @@ struct ReplayResult {
 // "length", "metrics"}]}. ConfigError when the scenario cannot draw itself (path "TARGET").
 std::string RecordReplay(const scenarios::ScenarioPtr& scenario, const ReplayOptions& options, ReplayResult* result);
 
-// The page around `data` (RecordReplay's text), "</" escaped so the data cannot end its script.
+// The page around `data` (RecordReplay's text), every '<' escaped (\u003c) so that no text in the
+// data can end or disturb its script block.
 std::string ReplayPage(const std::string& data);
 
 // RecordReplay, then the page written atomically to options.out_file. ConfigError (path "--out")

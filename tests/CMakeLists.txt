@@ -19,6 +19,7 @@ add_executable(infobot_core_tests
   runner/experiment_test.cpp
   runner/report_test.cpp
   runner/report_html_test.cpp
+  runner/replay_test.cpp
   runner/sweep_test.cpp
   runner/compare_test.cpp
   runner/tensorboard_test.cpp

@@ -9,6 +9,7 @@
 
 #include "runner/compare.h"
 #include "runner/run_files.h"
+#include "tests/runner/temp_dir.h"
 
 using namespace infobot;
 using namespace infobot::runner;
@@ -16,12 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("infobot_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using testing::TempDir;
 
 void Summary(const fs::path& dir, const std::string& status, const Json& final_values) {
   fs::create_directories(dir);

@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "runner/run_files.h"
+#include "tests/runner/temp_dir.h"
 
 using namespace infobot;
 using namespace infobot::runner;
@@ -18,12 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("infobot_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using testing::TempDir;
 
 std::string Bytes(std::initializer_list<int> bytes) {
   std::string s;
