@@ -45,6 +45,7 @@ target_link_libraries(infobot_algorithm_specs PUBLIC infobot_agent_options)
 add_library(infobot_agents STATIC
   bottleneck.cpp
   distributions.cpp
+  instruction.cpp
   policy.cpp
   env_tensors.cpp
   agent.cpp

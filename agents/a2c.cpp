@@ -27,7 +27,7 @@ A2C::~A2C() = default;
 
 bool A2C::UsesKernels() const {
   if (backend_) return uses_kernels_;
-  return policy_->kernels() && !policy_->recurrent() && !filter_ && !extension_;
+  return policy_->kernels() && !policy_->recurrent() && !policy_->reads_instruction() && !filter_ && !extension_;
 }
 
 // The whole algorithm, rollout to optimiser step, reads top to bottom in one function (CleanRL's

@@ -25,6 +25,7 @@ EnvTensors::EnvTensors(scenarios::VectorEnv& env) : env_(env) {
   }
   shape_.obs_shape = a0.observation.shape();
   shape_.goal_dim = a0.goal.size();
+  shape_.vocabulary = static_cast<int>(a0.goal_vocabulary.size());
   for (int32_t n : a0.discrete_actions.nvec()) shape_.nvec.push_back(n);
   shape_.box_dim = a0.continuous_actions.size();
   shape_.agents = agents_;

@@ -93,6 +93,10 @@ Json NetworkOptions::ToJson() const {
       c.push_back(Json{{"channels", l.channels}, {"kernel", l.kernel}, {"stride", l.stride}, {"padding", l.padding}});
     j["conv"] = c;
   }
+  const NetworkOptions d;  // the encoder's keys only where they differ, so that other configs read as before
+  if (instruction != d.instruction) j["instruction"] = instruction;
+  if (instruction_embed != d.instruction_embed) j["instruction_embed"] = instruction_embed;
+  if (instruction_hidden != d.instruction_hidden) j["instruction_hidden"] = instruction_hidden;
   return j;
 }
 
@@ -117,6 +121,9 @@ NetworkOptions NetworkOptions::FromJson(const Json& j, const std::string& path, 
   o.prior = r.Choice("prior", o.prior, {"normal", "learned"});
   o.init_log_std = r.Float("init_log_std", o.init_log_std, -5.0, 2.0);
   o.critic = r.Choice("critic", o.critic, {"local", "central"});
+  o.instruction = r.Choice("instruction", o.instruction, {"lstm", "bow"});
+  o.instruction_embed = static_cast<int>(r.Int("instruction_embed", o.instruction_embed, 1, 1024));
+  o.instruction_hidden = static_cast<int>(r.Int("instruction_hidden", o.instruction_hidden, 1, 1024));
   r.Finish();
   return o;
 }

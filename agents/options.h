@@ -51,6 +51,13 @@ struct NetworkOptions {
   // order — a centralised critic for the shared reward (the MADDPG / MAPPO habit; execution stays
   // decentralised, the actor never sees the others). Same as "local" with one agent.
   std::string critic = "local";
+  // The instruction encoder, used only where the scenario's goal is an instruction
+  // (AgentSpec::goal_vocabulary; agents/instruction.h): "lstm" (word embeddings, then an LSTM whose
+  // state after the last word is g) or "bow" (the embeddings' mean, then a tanh layer); g has
+  // instruction_hidden values. Janner et al.'s text model: 15-wide embeddings, a 30-wide LSTM.
+  std::string instruction = "lstm";
+  int instruction_embed = 16;
+  int instruction_hidden = 32;
 
   Json ToJson() const;
   // Strict (ConfigError); keys left out take `defaults`' values (the algorithm's, algorithm.h).

@@ -57,6 +57,7 @@ kernels::Stack KernelStack(const torch::nn::Sequential& seq, bool grads) {
 Json NetworkShape::ToJson() const {
   Json j{{"obs_shape", obs_shape}, {"goal_dim", goal_dim}, {"nvec", nvec}, {"box_dim", box_dim}};
   if (agents > 1) j["agents"] = agents;
+  if (vocabulary > 0) j["vocabulary"] = vocabulary;
   return j;
 }
 
@@ -99,11 +100,18 @@ PolicyImpl::PolicyImpl(const NetworkShape& shape, const NetworkOptions& options,
     gru_ = register_module("gru", torch::nn::GRUCell(options_.feature_dim, options_.feature_dim));
     state_dim_ = options_.feature_dim;
   }
-  int actor_in = state_dim_ + shape_.goal_dim;
+  goal_width_ = shape_.goal_dim;
+  if (shape_.vocabulary > 0) {
+    instruction_ = register_module(
+        "instruction", InstructionEncoder(InstructionOptions{shape_.vocabulary, shape_.goal_dim - 1, options_.instruction,
+                                                             options_.instruction_embed, options_.instruction_hidden}));
+    goal_width_ = options_.instruction_hidden;
+  }
+  int actor_in = state_dim_ + goal_width_;
   if (has_bottleneck()) {
     BottleneckOptions bo;
     bo.state_dim = state_dim_;
-    bo.goal_dim = shape_.goal_dim;
+    bo.goal_dim = goal_width_;
     bo.z_dim = options_.z_dim;
     bo.prior = options_.prior;
     bo.hidden = options_.encoder_hidden;
@@ -111,7 +119,7 @@ PolicyImpl::PolicyImpl(const NetworkShape& shape, const NetworkOptions& options,
     actor_in = state_dim_ + options_.z_dim;
   }
   actor_ = register_module("actor", Mlp(actor_in, options_.actor_hidden));
-  int critic_in = state_dim_ + shape_.goal_dim;
+  int critic_in = state_dim_ + goal_width_;
   if (central()) {
     const int A = shape_.agents;
     std::vector<int64_t> order;
@@ -161,13 +169,13 @@ PolicyOutput PolicyImpl::Heads(const torch::Tensor& h, const torch::Tensor& goal
     actor_in = b.decoder_input;
     kl = b.kl;
   } else {
-    actor_in = shape_.goal_dim > 0 ? torch::cat({h, goal}, -1) : h;
+    actor_in = goal_width_ > 0 ? torch::cat({h, goal}, -1) : h;
     kl = torch::zeros({h.size(0)}, h.options());
   }
   const auto a = Run(actor_, actor_in);
   torch::Tensor value;
   if (with_value)
-    value = value_->forward(Run(critic_, CriticInput(shape_.goal_dim > 0 ? torch::cat({h, goal}, -1) : h))).squeeze(-1);
+    value = value_->forward(Run(critic_, CriticInput(goal_width_ > 0 ? torch::cat({h, goal}, -1) : h))).squeeze(-1);
   torch::Tensor logits = logits_ ? logits_->forward(a) : torch::Tensor();
   torch::Tensor mean = mean_ ? mean_->forward(a) : torch::Tensor();
   torch::Tensor log_std = mean_ ? log_std_.expand_as(mean) : torch::Tensor();
@@ -182,7 +190,7 @@ PolicyOutput PolicyImpl::forward(const torch::Tensor& obs, const torch::Tensor& 
     next = gru_->forward(h, hidden);
     h = next;
   }
-  auto out = Heads(h, goal, eps, with_value);
+  auto out = Heads(h, EncodeGoal(goal), eps, with_value);
   out.hidden = next;
   return out;
 }
@@ -207,7 +215,7 @@ PolicyOutput PolicyImpl::Sequence(const torch::Tensor& obs, const torch::Tensor&
     h = torch::stack(outs).flatten(0, 1);
     last = state;
   }
-  auto out = Heads(h, flat_goal, flat_eps);
+  auto out = Heads(h, EncodeGoal(flat_goal), flat_eps);
   out.hidden = last;
   return out;
 }
@@ -215,7 +223,8 @@ PolicyOutput PolicyImpl::Sequence(const torch::Tensor& obs, const torch::Tensor&
 torch::Tensor PolicyImpl::Value(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden) {
   auto h = Features(obs);
   if (recurrent()) h = gru_->forward(h, hidden);
-  return value_->forward(Run(critic_, CriticInput(shape_.goal_dim > 0 ? torch::cat({h, goal}, -1) : h))).squeeze(-1);
+  const auto g = EncodeGoal(goal);
+  return value_->forward(Run(critic_, CriticInput(goal_width_ > 0 ? torch::cat({h, g}, -1) : h))).squeeze(-1);
 }
 
 PolicyOutput PolicyImpl::Infer(const torch::Tensor& obs, const torch::Tensor& goal, const torch::Tensor& hidden,
@@ -225,7 +234,7 @@ PolicyOutput PolicyImpl::Infer(const torch::Tensor& obs, const torch::Tensor& go
   kernels::Net net;
   INFOBOT_CHECK(KernelLayout(&net, /*grads=*/false));
   const auto x = obs.reshape({obs.size(0), -1}).to(torch::kFloat32).contiguous();
-  const auto g = goal.to(torch::kFloat32).contiguous();
+  const auto g = EncodeGoal(goal.to(torch::kFloat32)).contiguous();  // the encoder runs in LibTorch
   const auto e = eps.defined() ? eps.to(torch::kFloat32).contiguous() : torch::Tensor();
   const int n = static_cast<int>(x.size(0));
   INFOBOT_CHECK(!central() || n % shape_.agents == 0);  // the central critic reads whole instances
@@ -279,7 +288,7 @@ bool PolicyImpl::KernelLayout(kernels::Net* net, bool grads) {
     n.body.feature = KernelLayer(*feature_, grads);
     n.body.feature.relu = true;
   }
-  n.G = shape_.goal_dim;
+  n.G = goal_width_;  // the encoded instruction with an instruction encoder (not in the layout: A2C trains it by autograd)
   if (has_bottleneck()) {
     const BottleneckOptions& bo = bottleneck_->options();
     n.Z = bo.z_dim;
@@ -320,7 +329,7 @@ torch::Tensor PolicyImpl::InferValue(const torch::Tensor& obs, const torch::Tens
   kernels::Net net;
   INFOBOT_CHECK(KernelLayout(&net, /*grads=*/false));
   const auto x = obs.reshape({obs.size(0), -1}).to(torch::kFloat32).contiguous();
-  const auto g = goal.to(torch::kFloat32).contiguous();
+  const auto g = EncodeGoal(goal.to(torch::kFloat32)).contiguous();
   const int n = static_cast<int>(x.size(0));
   INFOBOT_CHECK(!central() || n % shape_.agents == 0);  // the central critic reads whole instances
   infer_.Begin(net, 1, n, /*transposed_weights=*/false);  // the critic alone

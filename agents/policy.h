@@ -11,6 +11,9 @@
 // bottleneck: "kl" (the InfoBot layer; beta weights its KL) or "none" (the goal-conditioned
 // baseline: the actor reads [h, g] directly and the KL is zero). Heads: one categorical per
 // discrete action component, a diagonal Gaussian (state-independent log-std) for the box part.
+// An instruction goal (NetworkShape::vocabulary > 0) is first encoded, g = encoder(tokens)
+// (options.instruction: an LSTM or a bag of words, agents/instruction.h), trained end to end; every
+// network above reads that g.
 #pragma once
 
 #include <string>
@@ -18,6 +21,7 @@
 
 #include "agents/bottleneck.h"
 #include "agents/distributions.h"
+#include "agents/instruction.h"
 #include "agents/kernels/workspace.h"
 #include "agents/options.h"
 #include "agents/pch.h"
@@ -29,10 +33,13 @@ namespace infobot::agents {
 // What the network sees of one agent: the scenario's declared sizes.
 struct NetworkShape {
   std::vector<int> obs_shape;   // [D] or [C, H, W] for the cnn body
-  int goal_dim = 0;
+  int goal_dim = 0;             // the goal channel's raw size
   std::vector<int64_t> nvec;    // discrete action components
   int box_dim = 0;              // continuous action size
   int agents = 1;               // agents per instance (rows are instance-major: instance * agents + agent)
+  // > 0: the goal channel is an instruction over this many words (AgentSpec::goal_vocabulary):
+  // the network reads it through its instruction encoder (agents/instruction.h).
+  int vocabulary = 0;
   Json ToJson() const;
 };
 
@@ -92,6 +99,10 @@ class PolicyImpl : public torch::nn::Module {
   torch::Tensor Normalise(const torch::Tensor& obs) const { return obs_norm_ ? obs_norm_->Normalise(obs) : obs; }
 
   bool recurrent() const { return options_.body == "gru"; }
+  // True with an instruction encoder: A2C then trains through autograd (the kernels have no LSTM).
+  bool reads_instruction() const { return !instruction_.is_empty(); }
+  // The goal as the networks read it: the instruction's encoding [N, hidden], or the goal itself.
+  torch::Tensor EncodeGoal(const torch::Tensor& goal) { return instruction_ ? instruction_->forward(goal) : goal; }
   int hidden_size() const { return recurrent() ? options_.feature_dim : 0; }
   bool has_bottleneck() const { return options_.bottleneck == "kl"; }
   int z_dim() const { return options_.z_dim; }
@@ -114,6 +125,8 @@ class PolicyImpl : public torch::nn::Module {
   bool kernels_ = true;
   kernels::Matmul matmul_ = kernels::kDefaultMatmul;
   int state_dim_ = 0;
+  int goal_width_ = 0;  // the width of g as the networks read it (the encoder's output, or goal_dim)
+  InstructionEncoder instruction_{nullptr};
   torch::nn::Sequential cnn_{nullptr};
   torch::nn::Linear feature_{nullptr};
   torch::nn::GRUCell gru_{nullptr};

@@ -1,4 +1,5 @@
-# Grid scenarios: the MiniGrid core and its levels, the MiniPacMan maze, the tmaze. No LibTorch.
+# Grid scenarios: the MiniGrid core and its levels, the MiniPacMan maze, the language puddle world,
+# the tmaze. No LibTorch.
 # Scenarios register themselves statically, so consumers link this library whole
 # (infobot_link_registries, cmake/InfobotTargets.cmake).
 infobot_scenario_library(infobot_gridworld
@@ -8,6 +9,8 @@ infobot_scenario_library(infobot_gridworld
   findobj.cpp
   ascii.cpp
   pacman.cpp
+  puddle_world.cpp
+  puddle.cpp
   tmaze.cpp
 )
 target_link_libraries(infobot_gridworld PUBLIC infobot_scenarios infobot_render)

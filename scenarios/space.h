@@ -68,6 +68,11 @@ struct AgentSpec {
   // symbol of that component that means silence (-1: none).
   int utterance_component = -1;
   int silent_symbol = -1;
+  // Non-empty when the goal channel holds an instruction (gridworld/puddle): the words of its fixed
+  // vocabulary, index 0 being the padding token "<pad>". The goal box is then [L + 1]: L token ids
+  // (as floats, in [0, size)), padded with 0 after the instruction, followed by its length in
+  // [1, L]. The agents' instruction encoder (agents/instruction.h) reads it.
+  std::vector<std::string> goal_vocabulary;
 };
 
 }  // namespace infobot::scenarios

@@ -26,6 +26,7 @@ add_executable(infobot_core_tests
   gridworld/tmaze_test.cpp
   gridworld/minigrid_test.cpp
   gridworld/generators_test.cpp
+  gridworld/puddle_test.cpp
   particles/world_test.cpp
   particles/reference_test.cpp
   particles/mordatch_test.cpp
@@ -49,6 +50,7 @@ add_executable(infobot_agents_tests
   agents/main.cpp
   agents/bottleneck_test.cpp
   agents/a2c_test.cpp
+  agents/instruction_test.cpp
   agents/ppo_test.cpp
   agents/reinforce_test.cpp
   agents/decision_state_test.cpp
