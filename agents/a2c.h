@@ -8,8 +8,9 @@
 //             its activations and the loss is back-propagated by hand. The implementation for
 //             the mlp and cnn bodies (with or without a goal provider), several times faster
 //             than LibTorch for these small networks.
-//   autograd  (a2c_autograd.cpp) LibTorch's forward pass and autograd: the gru body, the goal
-//             filter, comm/'s update extension, and agent.fast = false. The tests hold the
+//   autograd  (a2c_autograd.cpp) LibTorch's forward pass and autograd: the gru body, the
+//             instruction encoder (agents/instruction.h), the goal filter, comm/'s update
+//             extension, and agent.fast = false. The tests hold the
 //             kernels to it (tests/agents/a2c_kernels_test.cpp).
 // The loss, with A = R - V over the rollout's rows:
 //   L = -mean(A.detach * log pi(a)) + value_coef * mean(A^2) - entropy_coef * mean(H) + beta * mean(KL)

@@ -1,6 +1,6 @@
 // agents/a2c_autograd.cpp — A2C's autograd backend (a2c.h): LibTorch's forward pass and autograd,
-// for the configurations the kernels do not cover (the gru body, the goal filter, comm/'s update
-// extension) and for agent.fast = false. The rollout acts with
+// for the configurations the kernels do not cover (the gru body, the instruction encoder, the goal
+// filter, comm/'s update extension) and for agent.fast = false. The rollout acts with
 // PolicyImpl::Infer and keeps its inputs; the update runs the whole rollout through
 // PolicyImpl::Sequence (the recurrent state replayed from the rollout's start) and back-propagates.
 #include <algorithm>

@@ -93,6 +93,7 @@ NetworkShape StateGoalShape(NetworkShape shape) {
   int d = 1;
   for (int s : shape.obs_shape) d *= s;
   shape.goal_dim = d;
+  shape.vocabulary = 0;  // the goal is now the state, never an instruction
   return shape;
 }
 

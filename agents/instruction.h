@@ -8,7 +8,8 @@
 //   "bow":  g = tanh(W · mean of the first n embeddings + b), an order-free ablation
 //
 // Trained end to end with the policy: the loss's gradient reaches the embeddings through g. Ids and
-// lengths outside their ranges (a damaged row) are clamped into them, never read out of bounds.
+// lengths outside their ranges, or not numbers (a damaged row), are clamped into them (NaN reads
+// as 0), never read out of bounds.
 #pragma once
 
 #include <string>

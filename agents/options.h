@@ -55,6 +55,8 @@ struct NetworkOptions {
   // (AgentSpec::goal_vocabulary; agents/instruction.h): "lstm" (word embeddings, then an LSTM whose
   // state after the last word is g) or "bow" (the embeddings' mean, then a tanh layer); g has
   // instruction_hidden values. Janner et al.'s text model: 15-wide embeddings, a 30-wide LSTM.
+  // ToJson writes these three keys only where they differ from the defaults (older configs and
+  // checkpoints then read as before), so a resolved config shows "lstm", 16, 32 by omission.
   std::string instruction = "lstm";
   int instruction_embed = 16;
   int instruction_hidden = 32;

@@ -130,6 +130,7 @@ void SAC::LoadCheckpoint(const std::string& path) {
 EvalResult SAC::Evaluate(const scenarios::ScenarioPtr& scenario, const EvalOptions& options) const {
   NetworkShape shape = io_.shape();
   shape.goal_dim = G_;
+  shape.vocabulary = 0;  // SAC reads no instructions (its actions are boxes; the puddle world's are not)
   EvalOptions o = options;
   if (goal_provider_) o.goal = goal_provider_->goal();  // the current choice, frozen for the evaluation
   const auto actor = actor_.ptr();

@@ -70,6 +70,14 @@ scenarios::ScenarioPtr Puddle::Make(const Params& p, const std::string& path) {
                       std::to_string(p.Int("repeatable_max")) + " repeatable objects, the 6 unique ones, a start and a goal need " +
                           std::to_string(need) + " grass cells, more than half of a " + std::to_string(side) + " x " +
                           std::to_string(side) + " map; lower repeatable_max or raise size");
+  if (p.Float("goal_reward") <= 0)
+    throw ConfigError(JoinPath(path, "goal_reward"), "must be positive (an episode starts only where reaching the goal pays), got " +
+                                                         std::to_string(p.Float("goal_reward")));
+  if (need > p.Int("carve_steps") * 8 * 3)  // a stroke carves at most 8 x 3 cells
+    throw ConfigError(JoinPath(path, "carve_steps"),
+                      std::to_string(p.Int("carve_steps")) + " strokes carve at most " + std::to_string(p.Int("carve_steps") * 24) +
+                          " grass cells, fewer than the " + std::to_string(need) +
+                          " the objects, a start and a goal need; raise carve_steps or lower repeatable_max");
   if (p.Int("view_size") % 2 == 0)
     throw ConfigError(JoinPath(path, "view_size"), "must be odd (the agent is at its centre), got " + std::to_string(p.Int("view_size")));
   const int side_cells = static_cast<int>(p.Str("observation") == "map" ? side : p.Int("view_size"));
@@ -121,6 +129,7 @@ class PuddleEnv : public scenarios::Env {
         if (Startable(c) && pick-- == 0) x_ = c % map_.size, y_ = c / map_.size;
       break;
     }
+    start_x_ = x_, start_y_ = y_;
     optimal_ = best_[static_cast<size_t>(y_ * map_.size + x_)];
     return_ = 0.0, discount_ = 1.0, water_steps_ = 0, success_ = 0;
     Write(io);
@@ -151,7 +160,8 @@ class PuddleEnv : public scenarios::Env {
     w.Put(instruction_.goal_y);
     w.Put(x_);
     w.Put(y_);
-    w.Put(optimal_);
+    w.Put(start_x_);
+    w.Put(start_y_);
     w.Put(return_);
     w.Put(discount_);
     w.Put(water_steps_);
@@ -159,8 +169,9 @@ class PuddleEnv : public scenarios::Env {
     w.PutRng(rng_);
   }
 
-  // Everything read is checked; the instruction must be one the loaded map gives (so its goal and
-  // words are the map's), and the best return is recomputed rather than trusted.
+  // Everything read is checked; the instruction must be one the loaded map gives for this
+  // scenario's kinds and split (so its goal and words are the map's), the start a cell an episode
+  // can start on, and the best return from it is recomputed rather than saved.
   void LoadState(scenarios::StateReader& r) override {
     const int n = map_.size;
     for (auto& v : map_.water) v = r.GetIn<uint8_t>("puddle water cell", 0, 1);
@@ -182,7 +193,8 @@ class PuddleEnv : public scenarios::Env {
     const int gx = r.GetIn("puddle goal x", 0, n - 1), gy = r.GetIn("puddle goal y", 0, n - 1);
     x_ = r.GetIn("puddle agent x", 0, n - 1);
     y_ = r.GetIn("puddle agent y", 0, n - 1);
-    (void)r.Get<double>();  // the saved best return: recomputed below
+    start_x_ = r.GetIn("puddle start x", 0, n - 1);
+    start_y_ = r.GetIn("puddle start y", 0, n - 1);
     return_ = r.Get<double>();
     discount_ = r.Get<double>();
     if (!std::isfinite(return_) || !(discount_ >= 0.0 && discount_ <= 1.0))
@@ -190,7 +202,7 @@ class PuddleEnv : public scenarios::Env {
     water_steps_ = r.GetIn("puddle water steps", 0, 100000000);
     success_ = r.GetIn("puddle success", 0, 1);
     r.GetRng(rng_);
-    puddle::ListInstructions(map_, true, true, puddle::Split::kAll, &list_);
+    puddle::ListInstructions(map_, spec_.local_, spec_.global_, spec_.split_, &list_);  // this scenario's kinds and split
     const auto it = std::find_if(list_.begin(), list_.end(), [&](const Instruction& in) {
       return in.kind == kind && in.template_id == tmpl && in.object == object && in.goal_x == gx && in.goal_y == gy;
     });
@@ -199,7 +211,10 @@ class PuddleEnv : public scenarios::Env {
                                                               ", goal (" + std::to_string(gx) + ", " + std::to_string(gy) + "))");
     instruction_ = *it;
     puddle::OptimalReturns(map_, gx, gy, spec_.returns_, spec_.quality_gamma_, spec_.max_steps_, &best_, &scratch_);
-    optimal_ = best_[static_cast<size_t>(y_ * n + x_)];
+    if (!Startable(start_y_ * n + start_x_))
+      scenarios::StateReader::Refuse("puddle start", "(" + std::to_string(start_x_) + ", " + std::to_string(start_y_) +
+                                                         "), a cell no episode starts on (water, the goal, or no positive return)");
+    optimal_ = best_[static_cast<size_t>(start_y_ * n + start_x_)];  // quality is measured from the episode's start
   }
 
   bool AgentCell(int agent, int* x, int* y) const override {
@@ -263,8 +278,8 @@ class PuddleEnv : public scenarios::Env {
     io.metrics[3] = instruction_.kind == puddle::Kind::kLocal ? 1.f : 0.f;
   }
 
-  // Grass and water, the objects (a coloured disc with the name's first letters), the goal
-  // outlined, the instruction above the map.
+  // Grass and water, the objects (unique ones as discs, repeatable ones as squares, each labelled),
+  // the goal outlined, the instruction above the map.
   void DrawMap(render::Canvas& cv) const {
     const int n = map_.size;
     cv.SetView(0, 0, n, n + 0.8);
@@ -278,8 +293,10 @@ class PuddleEnv : public scenarios::Env {
         cv.Rect(x, wy, x + 1, wy + 1, map_.Water(x, y) ? render::Rgb{0.3, 0.5, 0.9} : render::Rgb{0.6, 0.85, 0.5});
         const int o = map_.Object(x, y);
         if (o < 0) continue;
-        cv.Circle(x + 0.5, wy + 0.5, 0.36, kColour[o]);
-        cv.Text(x + 0.5, wy + 0.5, std::string(puddle::ObjectName(o)).substr(0, 2), std::max(8.0, cv.scale() / 3), {1, 1, 1});
+        if (o < puddle::kUnique) cv.Circle(x + 0.5, wy + 0.5, 0.4, kColour[o]);  // unique: discs
+        else cv.Rect(x + 0.1, wy + 0.1, x + 0.9, wy + 0.9, kColour[o]);            // repeatable: squares
+        // The name's first three letters, distinct for all ten (tri sta dia cir hea spa roc tre hor hou).
+        cv.Text(x + 0.5, wy + 0.5, std::string(puddle::ObjectName(o)).substr(0, 3), std::max(8.0, cv.scale() / 3.5), {1, 1, 1});
       }
     const double gy = n - 1 - instruction_.goal_y;
     const double gx = instruction_.goal_x;
@@ -295,7 +312,7 @@ class PuddleEnv : public scenarios::Env {
   std::vector<Instruction> list_;      // the current map's instructions (capacity kMaxInstructions)
   std::vector<double> best_, scratch_; // [size * size]: the best return from each cell, and its sweep buffer
   Instruction instruction_;
-  int x_ = 0, y_ = 0, water_steps_ = 0, success_ = 0;
+  int x_ = 0, y_ = 0, start_x_ = 0, start_y_ = 0, water_steps_ = 0, success_ = 0;
   double optimal_ = 0.0, return_ = 0.0, discount_ = 1.0;
 };
 

@@ -267,6 +267,7 @@ void OptimalReturns(const Map& map, int gx, int gy, const Returns& returns, doub
         (*scratch)[static_cast<size_t>(y * n + x)] = best;
       }
     values->swap(*scratch);
+    if (*values == *scratch) break;  // a fixed point: every later sweep would give the same values
   }
 }
 

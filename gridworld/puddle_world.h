@@ -11,9 +11,9 @@
 //              rectangle from the walker l cells along that direction and w + 1 cells across
 //              (rows r - floor(w/2) .. r + ceil(w/2), as the reference's bounds give; clamped to
 //              the map) and moves the walker to the stroke's far end, which may be one past the
-//              map's bottom or right edge; a stroke along that edge then carves nothing, as the
-//              reference's slices do, so the grass can come in more than one piece (the scenario
-//              starts the agent only where reaching the goal pays).
+//              map's bottom or right edge; a width-1 stroke along that edge then carves nothing,
+//              as the reference's slices do, so the grass can come in more than one piece (the
+//              scenario starts the agent only where reaching the goal pays).
 //              Objects stand on grass, one per cell: the 6 unique ones (triangle, star, diamond,
 //              circle, heart, spade) once each, then `repeatable_min..repeatable_max` (uniform)
 //              repeatable ones (rock, tree, horse, house; each drawn uniformly), each on a
@@ -132,7 +132,8 @@ constexpr int kMoveDy[4] = {-1, 0, 1, 0};
 
 // The best discounted return sum_t gamma^t r_{t+1} from every cell within `horizon` steps (the
 // episode limit), by `horizon` sweeps of finite-horizon value iteration: V_0 = 0,
-// V_{k+1}(s) = max_a [r(s') + gamma * V_k(s') unless s' is the goal]; exact, not an estimate.
+// V_{k+1}(s) = max_a [r(s') + gamma * V_k(s') unless s' is the goal]; exact, not an estimate
+// (the sweeps stop early at a fixed point, after which they would not change a value).
 // *values: [size * size]; its buffer is reused.
 void OptimalReturns(const Map& map, int gx, int gy, const Returns& returns, double gamma, int horizon,
                     std::vector<double>* values, std::vector<double>* scratch);

@@ -51,7 +51,10 @@ TEST_CASE("instruction bow: the mean of the words' embeddings, order-free", "[in
   torch::NoGradGuard no_grad;
   const auto a = enc->forward(Rows({{1, 2, 3}}, 6)), b = enc->forward(Rows({{3, 1, 2}}, 6));
   const auto c = enc->forward(Rows({{1, 2, 3, 3}}, 6));
+  auto garbage = Rows({{1, 2, 3}}, 6, 8.f);  // words after the length: not read
+  garbage[0][6] = 3;
   CHECK(torch::allclose(a, b, 0, 1e-6));
+  CHECK(torch::allclose(a, enc->forward(garbage), 0, 1e-6));
   CHECK((a - c).abs().max().item<float>() > 1e-4);
 }
 
@@ -60,11 +63,14 @@ TEST_CASE("instruction encoders: the loss's gradient reaches the embeddings of t
   for (const char* kind : {"lstm", "bow"}) {
     torch::manual_seed(1);
     InstructionEncoder enc(InstructionOptions{10, 6, kind, 8, 12});
-    const auto g = enc->forward(Rows({{1, 5}, {2, 5, 6}}, 6));
+    auto rows = Rows({{1, 5}, {2, 5, 6}}, 6, 9.f);  // word 9 fills every row after its length
+    rows[0][6] = 2, rows[1][6] = 3;
+    const auto g = enc->forward(rows);
     g.pow(2).sum().backward();
     const auto grad = enc->named_parameters()["embedding.weight"].grad();
     REQUIRE(grad.defined());
     for (int w : {1, 2, 5, 6}) CHECK(grad[w].abs().sum().item<float>() > 0);
+    CHECK(grad[9].abs().sum().item<float>() == 0);  // the words after the length are not read
     for (int w : {0, 3, 4, 7}) CHECK(grad[w].abs().sum().item<float>() == 0);  // padding and unused words
   }
 }
@@ -132,10 +138,12 @@ double MeanQuality(Policy policy, scenarios::ScenarioPtr s, int episodes, uint64
 }
 }  // namespace
 
-TEST_CASE("instruction learning: A2C with the LSTM encoder follows map instructions on a small puddle world above chance",
+TEST_CASE("instruction learning: A2C with the LSTM encoder follows global instructions on a small puddle world above chance",
           "[instruction][learning]") {
-  const Json params{{"size", 5}, {"instructions", "global"}, {"repeatable_min", 0}, {"repeatable_max", 4},
-                    {"carve_steps", 6}, {"max_steps", 20}};
+  // 6 repeatables on a 6x6 map: about half the maps have a kind with 3 objects, so the extremes and
+  // their neighbours are among the instructions, not only the corners.
+  const Json params{{"size", 6}, {"instructions", "global"}, {"repeatable_min", 6}, {"repeatable_max", 6},
+                    {"carve_steps", 8}, {"max_steps", 24}, {"observation", "egocentric"}, {"view_size", 11}};
   auto s = scenarios::MakeScenario("gridworld/puddle", params);
   torch::manual_seed(4);
   scenarios::VectorEnv env(s, 16, 4);

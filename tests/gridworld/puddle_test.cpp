@@ -216,7 +216,7 @@ TEST_CASE("puddle global templates: extremes, their neighbours and corners; ties
   CHECK(Find(list, "go to the top right corner") == nullptr);  // water
 }
 
-TEST_CASE("puddle instructions: on generated maps every one names exactly one reachable cell, by an independent reading",
+TEST_CASE("puddle instructions: on generated maps every one names exactly one cell, not water, by an independent reading",
           "[puddle]") {
   MapRules rules;
   Map m;
@@ -386,27 +386,189 @@ TEST_CASE("puddle episode: greedy on the exact values is optimal (quality 1); th
   }
 }
 
-TEST_CASE("puddle episode: water pays its penalty, a wall bump stays, quality below 1 for a detour", "[puddle]") {
-  Episode e(Json{{"water_reward", -1.0}, {"step_cost", 0.0}});
+namespace {
+// The state of instance 0 read back from its whole-map observation (hwc).
+struct Seen {
+  Map m = Blank(10);
+  int ax = -1, ay = -1;
+};
+Seen Read(const float* obs) {
+  Seen r;
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 10; ++x) {
+      const float* c = obs + (y * 10 + x) * gridworld::Puddle::kChannels;
+      if (c[0] == 1.f) Wet(&r.m, x, y);
+      for (int o = 0; o < kObjects; ++o)
+        if (c[1 + o] == 1.f) Put(&r.m, x, y, o);
+      if (c[11] == 1.f) r.ax = x, r.ay = y;
+    }
+  return r;
+}
+size_t Metric(const infobot::scenarios::ScenarioPtr& s, const char* name) {
+  const auto& names = s->info().metric_names;
+  return static_cast<size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+}  // namespace
+
+TEST_CASE("puddle episode: a wall bump stays, water pays its penalty, a detour's quality is its return over the optimum",
+          "[puddle]") {
+  Episode e(Json{{"instructions", "both"}, {"max_steps", 100}});
+  const auto& spec = static_cast<const gridworld::Puddle&>(*e.s);
   Rng rng(1);
-  bool water_seen = false;
-  for (int t = 0; t < 400; ++t) {
-    const float* obs = e.env.obs();
-    int ax = -1, ay = -1;
-    for (int c = 0; c < 100; ++c)
-      if (obs[c * gridworld::Puddle::kChannels + 11] == 1.f) ax = c % 10, ay = c / 10;
-    const int a = static_cast<int>(rng.UniformInt(4));
-    int nx = ax + kMoveDx[a], ny = ay + kMoveDy[a];
-    if (nx < 0 || ny < 0 || nx >= 10 || ny >= 10) nx = ax, ny = ay;
-    const bool wet = obs[(ny * 10 + nx) * gridworld::Puddle::kChannels] == 1.f;
-    e.env.discrete_actions()[0] = a;
-    e.env.Step();
-    if (!e.env.episode_done()[0]) {
-      CHECK(e.env.reward()[0] == (wet ? -1.f : 0.f));
-      water_seen |= wet;
-    } else {
-      CHECK(e.env.episode_metrics()[1] <= 1.0 + 1e-6);
+  int checked = 0, wet_steps = 0;
+  for (int episode = 0; episode < 30; ++episode) {
+    Seen st = Read(e.env.obs());
+    const float* goal = e.env.goal();
+    std::string text;
+    for (int i = 0; i < static_cast<int>(goal[kMaxLength]); ++i)
+      text += (i ? " " : "") + Vocabulary()[static_cast<size_t>(goal[i])];
+    const auto [gx, gy] = *Interpret(st.m, text).begin();
+    std::vector<double> v, scratch;
+    OptimalReturns(st.m, gx, gy, spec.returns(), 0.9, 100, &v, &scratch);
+    const double optimal = v[static_cast<size_t>(st.ay * 10 + st.ax)];
+    double ret = 0, disc = 1;
+    int water = 0;
+    for (int t = 0; t < 100; ++t) {
+      const int a = static_cast<int>(rng.UniformInt(4));  // a random walk: a detour
+      int nx = st.ax + kMoveDx[a], ny = st.ay + kMoveDy[a];
+      if (!st.m.Inside(nx, ny)) nx = st.ax, ny = st.ay;  // the bump: stays
+      const bool wet = st.m.Water(nx, ny), at_goal = nx == gx && ny == gy;
+      e.env.discrete_actions()[0] = a;
+      e.env.Step();
+      const float want = (wet ? -1.f : 0.f) + (at_goal ? 3.f : 0.f);
+      REQUIRE(e.env.reward()[0] == want);
+      ret += disc * want, disc *= 0.9, water += wet;
+      st.ax = nx, st.ay = ny;
+      if (e.env.episode_done()[0]) break;
+      REQUIRE(Read(e.env.obs()).ax == nx);
+      REQUIRE(Read(e.env.obs()).ay == ny);
+    }
+    REQUIRE(e.env.episode_done()[0]);
+    CHECK(e.env.episode_metrics()[Metric(e.s, "quality")] == Approx(ret / optimal).epsilon(1e-5));
+    CHECK(e.env.episode_metrics()[Metric(e.s, "water_steps")] == static_cast<float>(water));
+    CHECK(e.env.episode_metrics()[Metric(e.s, "success")] == (e.env.terminated()[0] ? 1.f : 0.f));
+    ++checked, wet_steps += water;
+  }
+  CHECK(checked == 30);
+  CHECK(wet_steps > 0);
+}
+
+TEST_CASE("puddle checkpoint: a state saved mid-episode ends with the same quality, measured from the episode's start",
+          "[puddle]") {
+  auto s = infobot::scenarios::MakeScenario("gridworld/puddle", Json{{"max_steps", 200}});
+  infobot::scenarios::VectorEnv a(s, 4, 5), b(s, 4, 999);
+  a.Reset();
+  b.Reset();
+  Rng policy(2);
+  for (int t = 0; t < 3; ++t) {
+    for (int i = 0; i < 4; ++i) a.discrete_actions()[i] = static_cast<int32_t>(policy.UniformInt(4));
+    a.Step();
+  }
+  b.LoadState(a.SaveState());
+  int ended = 0;
+  for (int t = 0; t < 400 && ended < 4; ++t) {
+    for (int i = 0; i < 4; ++i) a.discrete_actions()[i] = b.discrete_actions()[i] = static_cast<int32_t>(policy.UniformInt(4));
+    a.Step();
+    b.Step();
+    for (int i = 0; i < 4; ++i) {
+      if (!a.episode_done()[i]) continue;
+      REQUIRE(b.episode_done()[i]);
+      const size_t q = static_cast<size_t>(i) * s->info().metric_names.size() + Metric(s, "quality");
+      REQUIRE(a.episode_metrics()[q] == b.episode_metrics()[q]);
+      REQUIRE(a.episode_metrics()[q] <= 1.f + 1e-5f);
+      ++ended;
     }
   }
-  CHECK(water_seen);
+  CHECK(ended >= 4);
+}
+
+TEST_CASE("puddle observation: the egocentric window is the map around the agent; chw is hwc transposed", "[puddle]") {
+  for (const char* view : {"map", "egocentric"}) {
+    Json p{{"observation", view}, {"view_size", 7}, {"instructions", "both"}};
+    auto hwc = infobot::scenarios::MakeScenario("gridworld/puddle", p);
+    p["layout"] = "chw";
+    auto chw = infobot::scenarios::MakeScenario("gridworld/puddle", p);
+    infobot::scenarios::VectorEnv eh(hwc, 1, 8), ec(chw, 1, 8);
+    p["observation"] = "map", p["layout"] = "hwc";
+    infobot::scenarios::VectorEnv whole(infobot::scenarios::MakeScenario("gridworld/puddle", p), 1, 8);
+    eh.Reset(), ec.Reset(), whole.Reset();
+    const int side = std::string(view) == "map" ? 10 : 7, C = gridworld::Puddle::kChannels;
+    CHECK(chw->info().agents[0].observation.shape() == std::vector<int>{C, side, side});
+    for (int t = 0; t < 40; ++t) {
+      const Seen st = Read(whole.obs());  // the same seed: the same maps and moves
+      for (int row = 0; row < side; ++row)
+        for (int col = 0; col < side; ++col)
+          for (int ch = 0; ch < C; ++ch) {
+            const float h = eh.obs()[(row * side + col) * C + ch];
+            REQUIRE(h == ec.obs()[(ch * side + row) * side + col]);
+            if (side == 10) continue;
+            const int x = st.ax - 3 + col, y = st.ay - 3 + row;
+            float want = 0.f;
+            if (!st.m.Inside(x, y)) want = ch == C - 1 ? 1.f : 0.f;
+            else if (ch == 0) want = st.m.Water(x, y) ? 1.f : 0.f;
+            else if (ch <= kObjects) want = st.m.Object(x, y) == ch - 1 ? 1.f : 0.f;
+            REQUIRE(h == want);
+          }
+      const int a = t % 4;
+      eh.discrete_actions()[0] = ec.discrete_actions()[0] = whole.discrete_actions()[0] = a;
+      eh.Step(), ec.Step(), whole.Step();
+    }
+  }
+}
+
+TEST_CASE("puddle refusals: bad parameters and damaged states are refused by name", "[puddle]") {
+  using infobot::scenarios::MakeScenario;
+  CHECK_THROWS_WITH(MakeScenario("gridworld/puddle", Json{{"goal_reward", 0.0}}), Catch::Contains("goal_reward"));
+  CHECK_THROWS_WITH(MakeScenario("gridworld/puddle", Json{{"view_size", 6}}), Catch::Contains("odd"));
+  CHECK_THROWS_WITH(MakeScenario("gridworld/puddle", Json{{"repeatable_min", 9}, {"repeatable_max", 8}}),
+                    Catch::Contains("repeatable_min"));
+  CHECK_THROWS_WITH(MakeScenario("gridworld/puddle", Json{{"size", 5}, {"repeatable_max", 11}}), Catch::Contains("grass cells"));
+  CHECK_THROWS_WITH(MakeScenario("gridworld/puddle", Json{{"size", 20}, {"carve_steps", 1}, {"repeatable_max", 30}}),
+                    Catch::Contains("carve_steps"));
+  // States: the map is the first 100 + 100 bytes (water, objects), after the batch's own header.
+  auto s = MakeScenario("gridworld/puddle");
+  infobot::scenarios::VectorEnv a(s, 1, 3);
+  a.Reset();
+  const std::vector<uint8_t> good = a.SaveState();
+  // Find the map block: the water bytes of the observation's map, then the object bytes.
+  const Seen st = Read(a.obs());
+  std::vector<uint8_t> water(100), object(100);
+  for (int c = 0; c < 100; ++c) {
+    water[static_cast<size_t>(c)] = st.m.water[static_cast<size_t>(c)];
+    object[static_cast<size_t>(c)] = static_cast<uint8_t>(st.m.object[static_cast<size_t>(c)]);
+  }
+  const auto at = std::search(good.begin(), good.end(), water.begin(), water.end());
+  REQUIRE(at != good.end());
+  const size_t w0 = static_cast<size_t>(at - good.begin()), o0 = w0 + 100;
+  REQUIRE(std::equal(object.begin(), object.end(), good.begin() + static_cast<long>(o0)));
+  auto refused = [&](std::vector<uint8_t> bytes, const char* what) {
+    infobot::scenarios::VectorEnv b(s, 1, 4);
+    b.Reset();
+    CHECK_THROWS_WITH(b.LoadState(bytes), Catch::Contains(what));
+  };
+  int heart = -1, wet = -1;
+  for (int c = 0; c < 100; ++c) {
+    if (st.m.object[static_cast<size_t>(c)] == 4) heart = c;
+    if (st.m.water[static_cast<size_t>(c)] && wet < 0) wet = c;
+  }
+  REQUIRE((heart >= 0 && wet >= 0));
+  auto bytes = good;
+  bytes[o0 + static_cast<size_t>(wet)] = 7;  // a tree in water
+  refused(bytes, "in water");
+  bytes = good;
+  bytes[o0 + static_cast<size_t>(heart)] = static_cast<uint8_t>(kNoObject);  // no heart
+  refused(bytes, "heart appears 0 times");
+  bytes = good;
+  bytes[w0 + static_cast<size_t>(heart)] = 1;  // the heart's cell flooded: the heart now stands in water
+  refused(bytes, "in water");
+  bytes = good;
+  bytes[o0 + 100 + 1] ^= 0x7;  // the instruction's template: another template, not one this map gives here
+  infobot::scenarios::VectorEnv b(s, 1, 4);
+  b.Reset();
+  try {
+    b.LoadState(bytes);
+    FAIL("a changed template loaded");
+  } catch (const std::exception& ex) {
+    CHECK_THAT(ex.what(), Catch::Contains("puddle instruction"));
+  }
 }

@@ -178,6 +178,13 @@ TEST_CASE("conformance: every registered scenario", "[conformance]") {
           // std::equal, not memcmp: a scenario without a goal channel has null goal buffers.
           REQUIRE(std::equal(a.goal(), a.goal() + 3 * in.goal_size(), b.goal()));
           REQUIRE(std::memcmp(a.reward(), b.reward(), sizeof(float) * 3 * in.num_agents()) == 0);
+          // The episodes' ends and the metrics of those that end (a metric measured against a
+          // saved quantity, such as the puddle world's quality, must come from the saved state).
+          REQUIRE(std::memcmp(a.episode_done(), b.episode_done(), 3) == 0);
+          const size_t M = in.metric_names.size();
+          for (size_t i = 0; i < 3; ++i)
+            if (a.episode_done()[i])
+              REQUIRE(std::equal(a.episode_metrics() + i * M, a.episode_metrics() + (i + 1) * M, b.episode_metrics() + i * M));
         }
       }
 
