@@ -32,6 +32,7 @@ add_library(infobot_runner STATIC
   report.cpp
   report_html.cpp
   compare.cpp
+  efficiency.cpp
   launcher.cpp
   process.cpp
 )

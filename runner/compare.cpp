@@ -126,6 +126,29 @@ Comparison Welch(const MetricStats& a, const MetricStats& b) {
   return c;
 }
 
+void PairBySeed(const MetricStats& a, const MetricStats& b, Comparison* c) {
+  std::vector<double> d;
+  for (const auto& [seed, va] : a.by_seed)
+    for (const auto& [seed_b, vb] : b.by_seed)
+      if (seed == seed_b) d.push_back(va - vb);
+  c->pairs = static_cast<int>(d.size());
+  if (d.size() < 2) {
+    c->paired_diff = d.size() == 1 ? d[0] : kNaN;
+    c->paired_low = c->paired_high = kNaN;
+    c->paired_nonzero = "n < 2";
+    return;
+  }
+  double mean = 0, ss = 0;
+  for (double x : d) mean += x;
+  mean /= static_cast<double>(d.size());
+  for (double x : d) ss += (x - mean) * (x - mean);
+  const double half = StudentT95(c->pairs - 1) * std::sqrt(ss / (c->pairs - 1)) / std::sqrt(static_cast<double>(c->pairs));
+  c->paired_diff = mean;
+  c->paired_low = mean - half;
+  c->paired_high = mean + half;
+  c->paired_nonzero = c->paired_low > 0 || c->paired_high < 0 ? "yes" : "no";
+}
+
 std::vector<Comparison> ComparePairs(const std::vector<std::pair<std::string, std::string>>& pairs,
                                      const std::vector<std::string>& variants,
                                      const std::map<std::string, std::string>& base_of,
@@ -139,6 +162,7 @@ std::vector<Comparison> ComparePairs(const std::vector<std::pair<std::string, st
       const MetricStats* sb = Resolve(b, m, variants, base_of, stats);
       if (!sa && !sb) continue;  // a metric neither side reports (another bonus's statistics)
       Comparison c = Welch(sa ? *sa : none, sb ? *sb : none);
+      PairBySeed(sa ? *sa : none, sb ? *sb : none, &c);
       c.a = a;
       c.b = b;
       c.a_variant = sa ? sa->variant : "";
@@ -151,25 +175,33 @@ std::vector<Comparison> ComparePairs(const std::vector<std::pair<std::string, st
 std::string CompareMarkdown(const std::vector<Comparison>& rows) {
   std::string md = "## Comparisons\n\n";
   md += "Welch's t-test on the final values (two-sided p); *CIs apart*: the two 95 % intervals above do not";
-  md += " overlap. A swept variant stands for its point with the highest mean of that metric (→).\n\n";
-  md += "| metric | a: mean ± std (n) | b: mean ± std (n) | a − b | t | dof | p | CIs apart |\n";
-  md += "|---|---|---|---|---|---|---|---|\n";
+  md += " overlap. *Paired*: the mean of a − b over the seeds both ran (a seed's runs share their evaluation";
+  md += " episodes) with its 95 % interval [low, high] and the number of pairs; *≠ 0*: that interval excludes 0.";
+  md += " A swept variant stands for its point with the highest mean of that metric (→).\n\n";
+  md += "| metric | a: mean ± std (n) | b: mean ± std (n) | a − b | t | dof | p | CIs apart | paired a − b [95 % CI] (pairs) | ≠ 0 |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Comparison& c : rows) {
+    std::string paired = c.pairs == 0 ? "no pairs" : Num(c.paired_diff);
+    if (c.pairs >= 2) paired += " [" + Num(c.paired_low) + ", " + Num(c.paired_high) + "]";
+    if (c.pairs > 0) paired += " (" + std::to_string(c.pairs) + ")";
     md += "| " + c.metric + " | " + Side(c.a, c.a_variant, c.a_n, c.a_mean, c.a_std) + " | " +
           Side(c.b, c.b_variant, c.b_n, c.b_mean, c.b_std) + " | " + Cell(c, c.diff) + " | " + Cell(c, c.t) + " | " +
-          Cell(c, c.dof) + " | " + Cell(c, c.p) + " | " + c.separate + " |\n";
+          Cell(c, c.dof) + " | " + Cell(c, c.p) + " | " + c.separate + " | " + paired + " | " + c.paired_nonzero + " |\n";
   }
   return md;
 }
 
 std::string CompareCsv(const std::vector<Comparison>& rows) {
-  std::string csv = "a,b,metric,a_variant,b_variant,a_n,a_mean,a_std,b_n,b_mean,b_std,diff,t,dof,p,ci_separate\n";
+  std::string csv =
+      "a,b,metric,a_variant,b_variant,a_n,a_mean,a_std,b_n,b_mean,b_std,diff,t,dof,p,ci_separate,pairs,paired_diff,"
+      "paired_low,paired_high,paired_nonzero\n";
   for (const Comparison& c : rows) {
     const bool a_runs = c.a_n > 0, b_runs = c.b_n > 0;
     csv += c.a + "," + c.b + "," + c.metric + "," + c.a_variant + "," + c.b_variant + "," + std::to_string(c.a_n) +
            "," + (a_runs ? Num(c.a_mean) + "," + Num(c.a_std) : std::string(",")) + "," + std::to_string(c.b_n) + "," +
            (b_runs ? Num(c.b_mean) + "," + Num(c.b_std) : std::string(",")) + "," + Num(c.diff) + "," + Num(c.t) + "," +
-           Num(c.dof) + "," + Num(c.p) + "," + c.separate + "\n";
+           Num(c.dof) + "," + Num(c.p) + "," + c.separate + "," + std::to_string(c.pairs) + "," + Num(c.paired_diff) + "," +
+           Num(c.paired_low) + "," + Num(c.paired_high) + "," + c.paired_nonzero + "\n";
   }
   return csv;
 }

@@ -25,6 +25,10 @@ double StudentTTwoSided(double t, double dof);
 // and a NaN dof.
 Comparison Welch(const MetricStats& a, const MetricStats& b);
 
+// The seed-paired difference of `a` against `b` (MetricStats::by_seed, matched by seed folder)
+// into c's paired_* fields.
+void PairBySeed(const MetricStats& a, const MetricStats& b, Comparison* c);
+
 // Every pair on every metric of `metrics`, in that order. A pair's name is a variant of
 // `variants` (the report's, with complete runs), else a swept variant: the variants whose
 // `base_of` it is, of which the one with the highest mean of the metric stands for it.

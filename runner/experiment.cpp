@@ -76,6 +76,20 @@ std::vector<std::pair<std::string, std::string>> ReadCompare(const Json& v, cons
   return pairs;
 }
 
+// "efficiency": {"metric": ..., "reference": <variant>, "fraction": (0, 1]}. Whether the reference
+// is a variant of the experiment is LoadPlan's check, as for "compare".
+Efficiency ReadEfficiency(const Json& v, const std::string& path) {
+  ObjectReader r(v, path);
+  Efficiency e;
+  e.metric = r.RequiredString("metric");
+  if (e.metric.empty()) throw ConfigError(JoinPath(path, "metric"), "must name a metrics.csv column, e.g. \"success\"");
+  e.reference = r.RequiredString("reference");
+  CheckName(e.reference, JoinPath(path, "reference"));
+  e.fraction = r.Float("fraction", e.fraction, 1e-6, 1.0);
+  r.Finish();
+  return e;
+}
+
 // "sweep_point": what LoadPlan records in each point of a sweep (its base variant and values).
 void ReadSweepPoint(const Json& v, Experiment* e) {
   ObjectReader r(v, "/sweep_point");
@@ -198,6 +212,8 @@ Json Resolved(const Experiment& e) {
     for (const auto& [a, b] : e.compare) pairs.push_back({a, b});
     j["compare"] = pairs;
   }
+  if (!e.efficiency.metric.empty())
+    j["efficiency"] = {{"metric", e.efficiency.metric}, {"reference", e.efficiency.reference}, {"fraction", e.efficiency.fraction}};
   if (!e.sweep_base.empty()) j["sweep_point"] = {{"base", e.sweep_base}, {"values", e.sweep_values}};
   return j;
 }
@@ -252,6 +268,7 @@ Experiment LoadExperiment(const Json& doc) {
     }
   }
   if (const Json* cmp = top.Optional("compare")) e.compare = ReadCompare(*cmp, "/compare");
+  if (const Json* eff = top.Optional("efficiency")) e.efficiency = ReadEfficiency(*eff, "/efficiency");
   if (const Json* point = top.Optional("sweep_point")) ReadSweepPoint(*point, &e);
   if (top.Has("variants"))
     throw ConfigError("/variants", "variants are expanded by `infobot run` (LoadPlan); a single run's config has none");

@@ -27,6 +27,8 @@
 //     "reference": [{"metric": "eval/test/success", "value": 0.81, "source": "InfoBot Table 2"}],
 //     "sweep": {"agent.options.lr": [7e-4, 3e-4]},   optional; each point its own variant (below)
 //     "compare": [["infobot", "baseline"]],    optional; pairs the report tests (Welch's t)
+//     "efficiency": {"metric": "success", "reference": "infobot", "fraction": 0.9},
+//                                              optional; the report's sample-efficiency table
 //     "variants": {"infobot": {}, "baseline": {"agent": {"network": {"bottleneck": "none"}}}}
 //   }
 //
@@ -70,6 +72,14 @@ struct Reference {
   std::string source;
 };
 
+// "efficiency": the report measures, for every run, the env steps until `metric` (a metrics.csv
+// column) first reaches `fraction` of the way from the reference variant's mean first logged
+// value to its mean last one (runner/report.h).
+struct Efficiency {
+  std::string metric, reference;  // metric empty: not declared
+  double fraction = 0.9;
+};
+
 // One variant of an experiment (every seed of it).
 struct Experiment {
   std::string name;
@@ -89,6 +99,7 @@ struct Experiment {
   std::string output = "runs";
   std::vector<Reference> references;
   std::vector<std::pair<std::string, std::string>> compare;  // variant (or sweep base) names
+  Efficiency efficiency;
   std::string sweep_base;  // a sweep point: the variant it was expanded from; "" otherwise
   Json sweep_values;       // a sweep point: {"<key as written>": value, ...}
   Json resolved;           // the fully resolved variant (all seeds)

@@ -186,6 +186,10 @@ void CheckCompareNames(const Experiment& e, const FileVariant& v, const std::vec
       if (!std::binary_search(points.begin(), points.end(), name) &&
           !std::binary_search(bases.begin(), bases.end(), name))
         throw ConfigError(JoinPath(path, i), NoVariant(name, points, bases, ", each meaning its best point"));
+  const std::string& ref = e.efficiency.reference;
+  if (!e.efficiency.metric.empty() && !std::binary_search(points.begin(), points.end(), ref))
+    throw ConfigError(v.patch.contains("efficiency") ? v.vpath + "/efficiency/reference" : std::string("/efficiency/reference"),
+                      NoVariant(ref, points, {}, ""));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/json_reader.h"
 #include "runner/compare.h"
+#include "runner/efficiency.h"
 #include "runner/run_files.h"
 
 namespace infobot::runner {
@@ -57,11 +58,14 @@ struct Reference {
 // What the report reads from an experiment folder's runs.
 struct RunTable {
   std::map<std::string, std::map<std::string, std::vector<double>>> values;  // variant -> metric -> final values
+  std::map<std::string, std::map<std::string, std::vector<std::string>>> seeds;  // the seed folder of each value
   std::map<std::string, std::vector<Reference>> refs;  // variant -> its first complete run's references
   std::vector<std::pair<std::string, std::string>> compare;  // every variant's "compare" pairs, each once
   std::map<std::string, std::string> base_of;          // a sweep point -> the variant it was swept from
   std::vector<std::string> variants, metric_order;     // as first seen
   std::map<std::string, int> complete;                 // complete runs per variant
+  std::map<std::string, std::vector<fs::path>> run_dirs;  // the complete runs' folders per variant
+  Json efficiency;                                     // the first config's "efficiency" (null: none)
   int runs = 0;                                        // runs with a summary.json
 };
 
@@ -91,6 +95,14 @@ void ReadConfig(const fs::path& file, const std::string& variant, RunTable& t) {
       if (std::find(t.compare.begin(), t.compare.end(), pair) == t.compare.end()) t.compare.push_back(pair);
     }
   }
+  if (c.contains("efficiency") && t.efficiency.is_null()) {
+    const Json& e = c["efficiency"];
+    if (!e.is_object() || !e.contains("metric") || !e["metric"].is_string() || !e.contains("reference") ||
+        !e["reference"].is_string() || !e.contains("fraction") || !e["fraction"].is_number())
+      throw RuntimeError(file.string() + ": \"efficiency\" is " + DescribeValue(e) +
+                         ", not {\"metric\": ..., \"reference\": ..., \"fraction\": ...}");
+    t.efficiency = e;
+  }
   if (c.contains("sweep_point")) {
     const Json& sp = c["sweep_point"];
     if (!sp.is_object() || !sp.contains("base") || !sp["base"].is_string())
@@ -117,13 +129,34 @@ void ReadRun(const fs::path& sdir, const std::string& variant, RunTable& t, std:
   }
   if (std::find(t.variants.begin(), t.variants.end(), variant) == t.variants.end()) t.variants.push_back(variant);
   ++t.complete[variant];
+  t.run_dirs[variant].push_back(sdir);
   for (auto it = s["final"].begin(); it != s["final"].end(); ++it) {
     if (!it.value().is_number()) continue;
     if (std::find(t.metric_order.begin(), t.metric_order.end(), it.key()) == t.metric_order.end())
       t.metric_order.push_back(it.key());
     t.values[variant][it.key()].push_back(it.value().get<double>());
+    t.seeds[variant][it.key()].push_back(sdir.filename().string());
   }
   if (!t.refs.count(variant) && fs::exists(sdir / "config.json")) ReadConfig(sdir / "config.json", variant, t);
+}
+
+// One complete run's logged values of `metric` (metrics.csv; rows without it left out). A run
+// without the file or the column gives an empty curve (it counts as not reaching the target).
+Curve ReadCurve(const fs::path& run, const std::string& metric) {
+  Curve c;
+  c.seed = run.filename().string();
+  const fs::path file = run / "metrics.csv";
+  if (!fs::exists(file)) return c;
+  const MetricsTable m = ReadMetricsCsv(file.string());
+  size_t step = m.columns.size(), col = m.columns.size();
+  for (size_t k = 0; k < m.columns.size(); ++k) {
+    if (m.columns[k] == "step") step = k;
+    if (m.columns[k] == metric) col = k;
+  }
+  if (step == m.columns.size() || col == m.columns.size()) return c;
+  for (const auto& row : m.rows)
+    if (!std::isnan(row[col]) && !std::isnan(row[step])) c.steps.push_back(row[step]), c.values.push_back(row[col]);
+  return c;
 }
 
 // Reads every <variant>/seed-<k>/ folder of the experiment, variants and seeds in name order.
@@ -227,6 +260,7 @@ std::string Markdown(const std::string& name, RunTable& t, const ReportResult& o
   md += " Where the experiment declares a published figure it follows as *paper*.\n\n";
   md += MarkdownTable(t, out.stats);
   if (!out.comparisons.empty()) md += "\n" + CompareMarkdown(out.comparisons);
+  if (!out.efficiency_markdown.empty()) md += "\n" + out.efficiency_markdown;
   bool any_ref = false;
   for (const auto& s : out.stats) any_ref = any_ref || s.has_reference;
   if (any_ref) {
@@ -259,6 +293,8 @@ ReportResult WriteReport(const std::string& dir) {
       auto it = t.values[v].find(m);
       if (it == t.values[v].end()) continue;
       out.stats.push_back(ComputeStats(v, m, it->second, t.refs[v]));
+      const auto& seeds = t.seeds[v][m];
+      for (size_t k = 0; k < seeds.size(); ++k) out.stats.back().by_seed.emplace_back(seeds[k], it->second[k]);
       csv += CsvLine(out.stats.back());
     }
   }
@@ -270,6 +306,17 @@ ReportResult WriteReport(const std::string& dir) {
     for (const auto& m : HeadlineMetrics(t)) (m.rfind("eval/", 0) == 0 ? eval : metrics).push_back(m);
     out.comparisons = ComparePairs(t.compare, t.variants, t.base_of, out.stats, eval.empty() ? metrics : eval);
   }
+  std::string efficiency_csv;
+  if (!t.efficiency.is_null()) {
+    const std::string metric = t.efficiency["metric"].get<std::string>();
+    std::map<std::string, std::vector<Curve>> curves;
+    for (const auto& [variant, dirs] : t.run_dirs)
+      for (const fs::path& d : dirs) curves[variant].push_back(ReadCurve(d, metric));
+    const EfficiencyTable eff = MeasureEfficiency(metric, t.efficiency["reference"].get<std::string>(),
+                                                  t.efficiency["fraction"].get<double>(), curves, t.variants);
+    out.efficiency_markdown = EfficiencyMarkdown(eff);
+    if (eff.problem.empty()) efficiency_csv = EfficiencyCsv(eff);
+  }
   out.markdown = Markdown(fs::path(dir).filename().string(), t, out);
   out.markdown_path = (fs::path(dir) / "report.md").string();
   out.csv_path = (fs::path(dir) / "report.csv").string();
@@ -279,6 +326,7 @@ ReportResult WriteReport(const std::string& dir) {
     out.compare_csv_path = (fs::path(dir) / "report_compare.csv").string();
     WriteFileAtomic(out.compare_csv_path, CompareCsv(out.comparisons));
   }
+  if (!efficiency_csv.empty()) WriteFileAtomic((fs::path(dir) / "report_efficiency.csv").string(), efficiency_csv);
   return out;
 }
 

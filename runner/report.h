@@ -14,13 +14,21 @@
 // Where the runs' config.json declares "compare" (pairs of variants), every pair is tested on every
 // headline metric (runner/compare.h): both sides' mean ± std (n), the difference of means, Welch's t,
 // the Welch–Satterthwaite degrees of freedom, the two-sided p-value, and whether the two 95 %
-// intervals above are apart. A pair side naming a swept variant stands for its point with the
-// highest mean of that metric. Written as a section of report.md and as
+// intervals above are apart; and, pairing the runs of the same seed (which share their evaluation
+// episodes: an evaluation's environments are seeded from the run's seed alone), the mean paired
+// difference over the seeds both sides have, with its 95 % interval (mean +- t(0.975, n - 1) *
+// std / sqrt(n) of the differences) and whether that interval excludes 0. A pair side naming a
+// swept variant stands for its point with the highest mean of that metric. Written as a section
+// of report.md and as
 //   EXPERIMENT_DIR/report_compare.csv  a, b, metric, a_variant, b_variant, a_n, a_mean, a_std, b_n,
-//                                      b_mean, b_std, diff, t, dof, p, ci_separate
+//                                      b_mean, b_std, diff, t, dof, p, ci_separate, pairs,
+//                                      paired_diff, paired_low, paired_high, paired_nonzero
+// Where the configs declare "efficiency", the sample-efficiency table of runner/efficiency.h follows
+// (report_efficiency.csv).
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace infobot::runner {
@@ -32,6 +40,7 @@ struct MetricStats {
   bool has_reference = false;
   double reference = 0;
   std::string source;
+  std::vector<std::pair<std::string, double>> by_seed;  // (seed folder, final value) of each run, in name order
 };
 
 // One pair of "compare" on one metric.
@@ -43,6 +52,11 @@ struct Comparison {
   double a_mean = 0, a_std = 0, b_mean = 0, b_std = 0;
   double diff = 0, t = 0, dof = 0, p = 0;  // NaN when a side has n < 2; dof NaN when both stds are 0
   std::string separate;                    // the 95 % intervals apart: "yes", "no", or "n < 2"
+  // Paired by seed: the seeds both sides ran, the mean of a - b over them and its 95 % interval
+  // (NaN with fewer than 2 pairs), and whether the interval excludes 0 ("yes", "no", "n < 2").
+  int pairs = 0;
+  double paired_diff = 0, paired_low = 0, paired_high = 0;
+  std::string paired_nonzero;
 };
 
 struct ReportResult {
@@ -50,6 +64,7 @@ struct ReportResult {
   std::vector<Comparison> comparisons;
   std::vector<std::string> incomplete;  // run folders left out
   std::string markdown;                 // the text of report.md
+  std::string efficiency_markdown;      // its "Sample efficiency" section ("" without "efficiency")
   std::string markdown_path, csv_path;
   std::string compare_csv_path;         // "" when the experiment compares nothing
 };

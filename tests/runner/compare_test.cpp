@@ -123,9 +123,52 @@ TEST_CASE("compare pairs: exact variants, a swept variant's best point, and miss
   const std::string md = CompareMarkdown(rows);
   CHECK_THAT(md,
              Catch::Contains("| success | infobot: 0.5 ± 0.3606 (3) | icm → icm.beta-0.01: 0.7 ± 0.1414 (2) | -0.2 |"));
-  CHECK_THAT(md, Catch::Contains("| count: no runs | n < 2 | n < 2 | n < 2 | n < 2 | n < 2 |"));
+  CHECK_THAT(md, Catch::Contains("| count: no runs | n < 2 | n < 2 | n < 2 | n < 2 | n < 2 | no pairs | n < 2 |"));
   const std::string csv = CompareCsv(rows);
-  CHECK_THAT(csv, Catch::StartsWith(
-                      "a,b,metric,a_variant,b_variant,a_n,a_mean,a_std,b_n,b_mean,b_std,diff,t,dof,p,ci_separate\n"));
-  CHECK_THAT(csv, Catch::Contains("\ninfobot,count,success,infobot,,3,0.5,0.3606,0,,,,,,,n < 2\n"));
+  CHECK_THAT(csv, Catch::StartsWith("a,b,metric,a_variant,b_variant,a_n,a_mean,a_std,b_n,b_mean,b_std,diff,t,dof,p,"
+                                    "ci_separate,pairs,paired_diff,paired_low,paired_high,paired_nonzero\n"));
+  CHECK_THAT(csv, Catch::Contains("\ninfobot,count,success,infobot,,3,0.5,0.3606,0,,,,,,,n < 2,0,,,,n < 2\n"));
+}
+
+namespace {
+MetricStats Seeded(const std::string& variant, const std::vector<std::pair<std::string, double>>& runs) {
+  std::vector<double> xs;
+  for (const auto& r : runs) xs.push_back(r.second);
+  MetricStats s = Stats(variant, xs);
+  s.by_seed = runs;
+  return s;
+}
+}  // namespace
+
+TEST_CASE("compare paired: the seeds both sides ran, the mean difference and its t-interval by hand", "[compare]") {
+  // Seeds 0..3 on a, 0..2 and 5 on b: pairs on 0, 1, 2 with differences 0.1, 0.3, 0.2.
+  const MetricStats a = Seeded("a", {{"seed-0", 0.5}, {"seed-1", 0.9}, {"seed-2", 0.4}, {"seed-3", 0.0}});
+  const MetricStats b = Seeded("b", {{"seed-0", 0.4}, {"seed-1", 0.6}, {"seed-2", 0.2}, {"seed-5", 1.0}});
+  Comparison c;
+  PairBySeed(a, b, &c);
+  CHECK(c.pairs == 3);
+  CHECK(c.paired_diff == Approx(0.2));
+  // std of {0.1, 0.3, 0.2} = 0.1; half-width t(0.975, 2) * 0.1 / sqrt(3) = 4.303 * 0.05774 = 0.2484.
+  CHECK(c.paired_low == Approx(0.2 - 4.303 * 0.1 / std::sqrt(3.0)));
+  CHECK(c.paired_high == Approx(0.2 + 4.303 * 0.1 / std::sqrt(3.0)));
+  CHECK(c.paired_nonzero == "no");
+  // Differences that agree in every seed separate though the sides' own spreads overlap.
+  const MetricStats x = Seeded("x", {{"seed-0", 0.10}, {"seed-1", 0.50}, {"seed-2", 0.90}});
+  const MetricStats y = Seeded("y", {{"seed-0", 0.05}, {"seed-1", 0.46}, {"seed-2", 0.84}});
+  Comparison d = Welch(x, y);
+  PairBySeed(x, y, &d);
+  CHECK(d.separate == "no");
+  CHECK(d.paired_nonzero == "yes");
+  CHECK(d.paired_diff == Approx(0.05));
+  // One pair: its difference, no interval.
+  Comparison e;
+  PairBySeed(Seeded("p", {{"seed-0", 1.0}}), Seeded("q", {{"seed-0", 0.25}}), &e);
+  CHECK(e.pairs == 1);
+  CHECK(e.paired_diff == Approx(0.75));
+  CHECK(std::isnan(e.paired_low));
+  CHECK(e.paired_nonzero == "n < 2");
+  const auto rows = ComparePairs({{"x", "y"}}, {"x", "y"}, {}, {x, y}, {"success"});
+  REQUIRE(rows.size() == 1);
+  CHECK(rows[0].pairs == 3);
+  CHECK_THAT(CompareMarkdown(rows), Catch::Contains("| 0.05 [0.02516, 0.07484] (3) | yes |"));
 }

@@ -417,4 +417,14 @@ TEST_CASE("compare: the pairs name the file's variants, and survive into each ru
   only.variants = {"infobot"};
   doc["compare"] = Json::parse(R"([["infobot", "baseline"]])");
   CHECK(LoadPlan(doc, only).variants.size() == 1);
+  // "efficiency": copied into every run's config; its reference must be a variant of the file.
+  doc["efficiency"] = Json::parse(R"({"metric": "success", "reference": "infobot"})");
+  const Json run = LoadPlan(doc).variants[0].resolved;
+  CHECK(run["efficiency"] == Json::parse(R"({"metric": "success", "reference": "infobot", "fraction": 0.9})"));
+  doc["efficiency"]["reference"] = "infobt";
+  CHECK_THAT(PlanError(doc.dump()), Catch::StartsWith("/efficiency/reference: no variant \"infobt\"; did you mean \"infobot\"?"));
+  doc["efficiency"] = Json::parse(R"({"metric": "success", "reference": "infobot", "fraction": 1.5})");
+  CHECK_THAT(PlanError(doc.dump()), Catch::StartsWith("/efficiency/fraction:"));
+  doc["efficiency"] = Json::parse(R"({"reference": "infobot"})");
+  CHECK_THAT(PlanError(doc.dump()), Catch::StartsWith("/efficiency/metric: missing required key"));
 }

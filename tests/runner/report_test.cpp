@@ -1,6 +1,7 @@
 // tests/runner/report_test.cpp — the report's statistics against hand-computed values, the
 // metrics files' resume cut (including a torn last line), and atomic writes.
 #include "runner/report.h"
+#include "runner/efficiency.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -106,14 +107,16 @@ TEST_CASE("report: the pairs of \"compare\" tested per headline metric, a sweep 
   CHECK(r.comparisons[2].separate == "n < 2");
   CHECK_THAT(r.markdown, Catch::Contains("## Comparisons"));
   CHECK_THAT(r.markdown, Catch::Contains(
-                             "| success | infobot: 0.5 ± 0.3606 (3) | count: 0.2 ± 0.1 (3) | 0.3 | 1.389 | 2.306 | 0.2838 | no |"));
+                             "| success | infobot: 0.5 ± 0.3606 (3) | count: 0.2 ± 0.1 (3) | 0.3 | 1.389 | 2.306 | 0.2838 | no | "
+                             "0.3 [-0.3573, 0.9573] (3) | no |"));
   CHECK_THAT(r.markdown, Catch::Contains("| icm → icm.beta-0.01: 0.7 ± 0.1414 (2) |"));
   CHECK_THAT(r.markdown, Catch::Contains("| solo: 0.7 ± 0 (1) | n < 2 | n < 2 | n < 2 | n < 2 | n < 2 |"));
   CHECK_THAT(r.markdown, Catch::Contains("the comparisons: `report_compare.csv`"));
   REQUIRE(r.compare_csv_path == (root / "report_compare.csv").string());
   const std::string csv = ReadFile(r.compare_csv_path);
-  CHECK_THAT(csv, Catch::Contains("\ninfobot,count,success,infobot,count,3,0.5,0.3606,3,0.2,0.1,0.3,1.389,2.306,0.2838,no\n"));
-  CHECK_THAT(csv, Catch::Contains("\ncount,solo,success,count,solo,3,0.2,0.1,1,0.7,0,,,,,n < 2\n"));
+  CHECK_THAT(csv, Catch::Contains(
+                      "\ninfobot,count,success,infobot,count,3,0.5,0.3606,3,0.2,0.1,0.3,1.389,2.306,0.2838,no,3,0.3,-0.3573,0.9573,no\n"));
+  CHECK_THAT(csv, Catch::Contains("\ncount,solo,success,count,solo,3,0.2,0.1,1,0.7,0,,,,,n < 2,1,-0.6,,,n < 2\n"));  // seed 0 alone
   // A config whose "compare" is not pairs is refused by name.
   WriteFileAtomic((root / "count" / "seed-0" / "config.json").string(), R"({"compare": [["count"]]})");
   CHECK_THROWS_WITH(WriteReport(root.string()), Catch::Contains("config.json: \"compare\" holds an array, not a pair of variant names"));
@@ -171,4 +174,42 @@ TEST_CASE("report: a damaged summary or metrics file is refused by name, never a
   const std::string csv = (root / "a" / "seed-0" / "metrics.csv").string();
   WriteFileAtomic(csv, "step,update,return\n10,1,0.5\n20,x2,0.6\n");
   CHECK_THROWS_WITH(ReadMetricsCsv(csv), Catch::Contains(csv + ":3: the update cell \"x2\" is not a number"));
+}
+
+TEST_CASE("report efficiency: env steps to 90 % of the way to the reference's level, per variant", "[report]") {
+  const fs::path root = TempDir("report_efficiency") / "exp";
+  const Json eff = Json::parse(R"({"metric": "success", "reference": "infobot", "fraction": 0.9})");
+  auto run = [&](const std::string& variant, int seed, const std::vector<double>& curve) {
+    const fs::path dir = root / variant / ("seed-" + std::to_string(seed));
+    Summary(dir, "complete", {{"success", curve.back()}});
+    WriteFileAtomic((dir / "config.json").string(), Json{{"variant", variant}, {"efficiency", eff}}.dump());
+    std::string csv = "step,success,return\n";
+    for (size_t i = 0; i < curve.size(); ++i)
+      csv += std::to_string(10 * (i + 1)) + "," + std::to_string(curve[i]) + ",\n";
+    WriteFileAtomic((dir / "metrics.csv").string(), csv);
+  };
+  // infobot starts at 0.1 on average and ends at 1.0: the target is 0.1 + 0.9 * 0.9 = 0.91.
+  run("infobot", 0, {0.0, 0.2, 0.6, 1.0});
+  run("infobot", 1, {0.2, 0.4, 0.95, 1.0});
+  run("count", 0, {0.0, 0.3, 0.92});
+  run("count", 1, {0.0, 0.1, 0.2});  // never gets there
+  const ReportResult r = WriteReport(root.string());
+  CHECK_THAT(r.markdown, Catch::Contains("## Sample efficiency"));
+  CHECK_THAT(r.markdown, Catch::Contains("first reaches 0.91, 90 % of the way from infobot's start (0.1"));
+  CHECK_THAT(r.markdown, Catch::Contains("| infobot | 2 / 2 | 35 ± 7.071 |"));
+  CHECK_THAT(r.markdown, Catch::Contains("| count | 1 / 2 | 30 |"));
+  CHECK(ReadFile((root / "report_efficiency.csv").string()) ==
+        "variant,runs,reached,steps_mean,steps_std\ncount,2,1,30,\ninfobot,2,2,35,7.071\n");
+  // A falling metric (a cost): the target lies below the start.
+  const Curve falling{"seed-0", {10, 20, 30}, {5, 2, 1}};
+  CHECK(StepsToReach(falling, 1.5, false) == 30);
+  CHECK(std::isnan(StepsToReach(falling, 0.5, false)));
+  // A reference without runs: the section says why, and no CSV is written.
+  const fs::path lone = TempDir("report_efficiency_lone") / "exp";
+  Summary(lone / "a" / "seed-0", "complete", {{"success", 0.5}});
+  WriteFileAtomic((lone / "a" / "seed-0" / "config.json").string(),
+                  Json{{"variant", "a"}, {"efficiency", {{"metric", "success"}, {"reference", "b"}, {"fraction", 0.9}}}}.dump());
+  const ReportResult l = WriteReport(lone.string());
+  CHECK_THAT(l.markdown, Catch::Contains("No table: the reference variant \"b\" has no complete run that logged success."));
+  CHECK_FALSE(fs::exists(lone / "report_efficiency.csv"));
 }
