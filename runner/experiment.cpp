@@ -90,6 +90,22 @@ Efficiency ReadEfficiency(const Json& v, const std::string& path) {
   return e;
 }
 
+// "headline": distinct non-empty metric names (any the runs report; others are ignored).
+std::vector<std::string> ReadHeadline(const Json& v, const std::string& path) {
+  if (!v.is_array())
+    throw ConfigError(path, "expected a list of metric names ([\"eval/train/success\"]), got " + DescribeValue(v));
+  std::vector<std::string> out;
+  for (size_t i = 0; i < v.size(); ++i) {
+    const std::string at = JoinPath(path, i);
+    if (!v[i].is_string() || v[i].get<std::string>().empty())
+      throw ConfigError(at, "expected a metric name (a metrics.csv column), got " + DescribeValue(v[i]));
+    const std::string m = v[i].get<std::string>();
+    if (std::find(out.begin(), out.end(), m) != out.end()) throw ConfigError(at, "\"" + m + "\" is listed twice");
+    out.push_back(m);
+  }
+  return out;
+}
+
 // "sweep_point": what LoadPlan records in each point of a sweep (its base variant and values).
 void ReadSweepPoint(const Json& v, Experiment* e) {
   ObjectReader r(v, "/sweep_point");
@@ -212,6 +228,7 @@ Json Resolved(const Experiment& e) {
     for (const auto& [a, b] : e.compare) pairs.push_back({a, b});
     j["compare"] = pairs;
   }
+  if (!e.headline.empty()) j["headline"] = e.headline;
   if (!e.efficiency.metric.empty())
     j["efficiency"] = {{"metric", e.efficiency.metric}, {"reference", e.efficiency.reference}, {"fraction", e.efficiency.fraction}};
   if (!e.sweep_base.empty()) j["sweep_point"] = {{"base", e.sweep_base}, {"values", e.sweep_values}};
@@ -269,6 +286,7 @@ Experiment LoadExperiment(const Json& doc) {
   }
   if (const Json* cmp = top.Optional("compare")) e.compare = ReadCompare(*cmp, "/compare");
   if (const Json* eff = top.Optional("efficiency")) e.efficiency = ReadEfficiency(*eff, "/efficiency");
+  if (const Json* head = top.Optional("headline")) e.headline = ReadHeadline(*head, "/headline");
   if (const Json* point = top.Optional("sweep_point")) ReadSweepPoint(*point, &e);
   if (top.Has("variants"))
     throw ConfigError("/variants", "variants are expanded by `infobot run` (LoadPlan); a single run's config has none");

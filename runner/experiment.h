@@ -29,6 +29,7 @@
 //     "compare": [["infobot", "baseline"]],    optional; pairs the report tests (Welch's t)
 //     "efficiency": {"metric": "success", "reference": "infobot", "fraction": 0.9},
 //                                              optional; the report's sample-efficiency table
+//     "headline": ["eval/train/success"],      optional; metrics report.md shows first, in this order
 //     "variants": {"infobot": {}, "baseline": {"agent": {"network": {"bottleneck": "none"}}}}
 //   }
 //
@@ -100,6 +101,7 @@ struct Experiment {
   std::vector<Reference> references;
   std::vector<std::pair<std::string, std::string>> compare;  // variant (or sweep base) names
   Efficiency efficiency;
+  std::vector<std::string> headline;  // metrics the report's table shows first
   std::string sweep_base;  // a sweep point: the variant it was expanded from; "" otherwise
   Json sweep_values;       // a sweep point: {"<key as written>": value, ...}
   Json resolved;           // the fully resolved variant (all seeds)

@@ -66,6 +66,7 @@ struct RunTable {
   std::map<std::string, int> complete;                 // complete runs per variant
   std::map<std::string, std::vector<fs::path>> run_dirs;  // the complete runs' folders per variant
   Json efficiency;                                     // the first config's "efficiency" (null: none)
+  std::vector<std::string> headline;                   // the first config's "headline" metrics
   int runs = 0;                                        // runs with a summary.json
 };
 
@@ -93,6 +94,14 @@ void ReadConfig(const fs::path& file, const std::string& variant, RunTable& t) {
         throw RuntimeError(file.string() + ": \"compare\" holds " + DescribeValue(p) + ", not a pair of variant names");
       const std::pair<std::string, std::string> pair{p[0].get<std::string>(), p[1].get<std::string>()};
       if (std::find(t.compare.begin(), t.compare.end(), pair) == t.compare.end()) t.compare.push_back(pair);
+    }
+  }
+  if (c.contains("headline") && t.headline.empty()) {
+    const Json& h = c["headline"];
+    if (!h.is_array()) throw RuntimeError(file.string() + ": \"headline\" is " + DescribeValue(h) + ", not a list of metric names");
+    for (const auto& m : h) {
+      if (!m.is_string()) throw RuntimeError(file.string() + ": \"headline\" holds " + DescribeValue(m) + ", not a metric name");
+      t.headline.push_back(m.get<std::string>());
     }
   }
   if (c.contains("efficiency") && t.efficiency.is_null()) {
@@ -213,14 +222,18 @@ const MetricStats* FindStats(const std::vector<MetricStats>& stats, const std::s
   return nullptr;
 }
 
-// The metrics report.md shows, evaluation results first.
+// The metrics report.md shows: the experiment's "headline" ones first in its order, then
+// evaluation results, then the rest.
 std::vector<std::string> HeadlineMetrics(const RunTable& t) {
   std::vector<std::string> head;
   for (const auto& m : t.metric_order)
     if (Headline(m)) head.push_back(m);
-  std::stable_sort(head.begin(), head.end(), [](const std::string& x, const std::string& y) {
-    return (x.rfind("eval/", 0) == 0) > (y.rfind("eval/", 0) == 0);
-  });
+  auto rank = [&](const std::string& m) {
+    const auto it = std::find(t.headline.begin(), t.headline.end(), m);
+    if (it != t.headline.end()) return static_cast<int>(it - t.headline.begin());
+    return static_cast<int>(t.headline.size()) + (m.rfind("eval/", 0) == 0 ? 0 : 1);
+  };
+  std::stable_sort(head.begin(), head.end(), [&](const std::string& x, const std::string& y) { return rank(x) < rank(y); });
   return head;
 }
 

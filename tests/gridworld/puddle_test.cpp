@@ -274,6 +274,12 @@ TEST_CASE("puddle split: 30 of 150 local and 16 of 80 global combinations held o
 
 TEST_CASE("puddle tokens: ids from the vocabulary, 0 after the last word, the longest fits L", "[puddle]") {
   const auto& v = Vocabulary();
+  // The ids are part of every trained encoder (and listed in docs/grids.md): pinned in order.
+  const std::vector<std::string> pinned = {
+      "<pad>", "go", "to", "the", "cell", "of", "and", "one", "two", "above", "below", "left", "right", "top", "bottom",
+      "corner", "northernmost", "southernmost", "westernmost", "easternmost", "triangle", "star", "diamond", "circle",
+      "heart", "spade", "rock", "tree", "horse", "house"};
+  CHECK(v == pinned);
   CHECK(v[0] == "<pad>");
   CHECK(std::set<std::string>(v.begin(), v.end()).size() == v.size());
   for (size_t i = 0; i < v.size(); ++i) CHECK(WordId(v[i]) == static_cast<int>(i));

@@ -427,4 +427,12 @@ TEST_CASE("compare: the pairs name the file's variants, and survive into each ru
   CHECK_THAT(PlanError(doc.dump()), Catch::StartsWith("/efficiency/fraction:"));
   doc["efficiency"] = Json::parse(R"({"reference": "infobot"})");
   CHECK_THAT(PlanError(doc.dump()), Catch::StartsWith("/efficiency/metric: missing required key"));
+  doc.erase("efficiency");
+  // "headline": copied into every run's config, names distinct.
+  doc["headline"] = Json::parse(R"(["eval/train/success", "kl"])");
+  CHECK(LoadPlan(doc).variants[0].resolved["headline"] == doc["headline"]);
+  doc["headline"] = Json::parse(R"(["kl", "kl"])");
+  CHECK_THAT(PlanError(doc.dump()), Catch::StartsWith("/headline/1: \"kl\" is listed twice"));
+  doc["headline"] = Json::parse(R"(["kl", 3])");
+  CHECK_THAT(PlanError(doc.dump()), Catch::StartsWith("/headline/1: expected a metric name"));
 }

@@ -213,3 +213,18 @@ TEST_CASE("report efficiency: env steps to 90 % of the way to the reference's le
   CHECK_THAT(l.markdown, Catch::Contains("No table: the reference variant \"b\" has no complete run that logged success."));
   CHECK_FALSE(fs::exists(lone / "report_efficiency.csv"));
 }
+
+TEST_CASE("report headline: the declared metrics lead the table in their order, then evaluation, then the rest",
+          "[report]") {
+  const fs::path root = TempDir("report_headline") / "exp";
+  Summary(root / "a" / "seed-0", "complete", {{"success", 0.5}, {"kl", 0.1}, {"eval/train/success", 0.4}, {"zeta", 1.0}});
+  WriteFileAtomic((root / "a" / "seed-0" / "config.json").string(),
+                  Json{{"variant", "a"}, {"headline", {"zeta", "success"}}}.dump());
+  const std::string md = WriteReport(root.string()).markdown;
+  const size_t zeta = md.find("| zeta |"), success = md.find("| success |"), eval = md.find("| eval/train/success |"),
+               kl = md.find("| kl |");
+  REQUIRE((zeta != std::string::npos && success != std::string::npos && eval != std::string::npos && kl != std::string::npos));
+  CHECK(zeta < success);
+  CHECK(success < eval);
+  CHECK(eval < kl);
+}
