@@ -18,6 +18,14 @@ std::string Num(double v) {
   return b;
 }
 
+// Env steps as whole numbers ("600000", not "6e+05").
+std::string Steps(double v) {
+  if (std::isnan(v)) return "";
+  char b[32];
+  std::snprintf(b, sizeof(b), "%.0f", v);
+  return b;
+}
+
 }  // namespace
 
 double StepsToReach(const Curve& c, double target, bool rising) {
@@ -82,8 +90,8 @@ std::string EfficiencyMarkdown(const EfficiencyTable& t) {
         Num(t.level) + ", the mean last one); mean ± std over the runs that reached it.\n\n";
   md += "| variant | reached | env steps |\n|---|---|---|\n";
   for (const EfficiencyRow& r : t.rows) {
-    std::string steps = r.reached == 0 ? "–" : Num(r.mean);
-    if (r.reached > 1) steps += " ± " + Num(r.std);
+    std::string steps = r.reached == 0 ? "–" : Steps(r.mean);
+    if (r.reached > 1) steps += " ± " + Steps(r.std);
     md += "| " + r.variant + " | " + std::to_string(r.reached) + " / " + std::to_string(r.runs) + " | " + steps + " |\n";
   }
   return md;
@@ -92,7 +100,7 @@ std::string EfficiencyMarkdown(const EfficiencyTable& t) {
 std::string EfficiencyCsv(const EfficiencyTable& t) {
   std::string csv = "variant,runs,reached,steps_mean,steps_std\n";
   for (const EfficiencyRow& r : t.rows)
-    csv += r.variant + "," + std::to_string(r.runs) + "," + std::to_string(r.reached) + "," + Num(r.mean) + "," + Num(r.std) + "\n";
+    csv += r.variant + "," + std::to_string(r.runs) + "," + std::to_string(r.reached) + "," + Steps(r.mean) + "," + Steps(r.std) + "\n";
   return csv;
 }
 

@@ -196,10 +196,10 @@ TEST_CASE("report efficiency: env steps to 90 % of the way to the reference's le
   const ReportResult r = WriteReport(root.string());
   CHECK_THAT(r.markdown, Catch::Contains("## Sample efficiency"));
   CHECK_THAT(r.markdown, Catch::Contains("first reaches 0.91, 90 % of the way from infobot's start (0.1"));
-  CHECK_THAT(r.markdown, Catch::Contains("| infobot | 2 / 2 | 35 ± 7.071 |"));
+  CHECK_THAT(r.markdown, Catch::Contains("| infobot | 2 / 2 | 35 ± 7 |"));
   CHECK_THAT(r.markdown, Catch::Contains("| count | 1 / 2 | 30 |"));
   CHECK(ReadFile((root / "report_efficiency.csv").string()) ==
-        "variant,runs,reached,steps_mean,steps_std\ncount,2,1,30,\ninfobot,2,2,35,7.071\n");
+        "variant,runs,reached,steps_mean,steps_std\ncount,2,1,30,\ninfobot,2,2,35,7\n");
   // A falling metric (a cost): the target lies below the start.
   const Curve falling{"seed-0", {10, 20, 30}, {5, 2, 1}};
   CHECK(StepsToReach(falling, 1.5, false) == 30);
