@@ -2,6 +2,8 @@
 // object placement against the reference's rule, every template's goal on hand-made maps, every
 // instruction re-read by an independent interpreter (exactly one reachable cell), the split, the
 // token encoding, the exact optimal return by hand, and the episode (rewards, quality, checkpoint).
+// Longer than our usual file (about 580 lines): the independent interpreter and the hand-made-map
+// helpers at the top serve both the rule tests and the episode tests below them.
 #include "gridworld/puddle.h"
 
 #include <catch2/catch.hpp>
